@@ -1,0 +1,259 @@
+"""The frozen AST of a spec file.
+
+Every node carries a `span`; spans are excluded from equality so that two
+parses of equivalent text (e.g. pretty-print -> parse) compare equal.
+
+The parser produces `Name` for every identifier inside expressions and
+`PropRef` for every identifier inside formulas. Resolution (frontend/resolve.py)
+returns a new tree in which constants are folded to `Num` and every remaining
+`Name` has become a `Var` with a role (state, input, disturbance, time).
+Downstream code (IR lowering, dynamics, backends) only ever sees resolved trees.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from ..diagnostics import UNKNOWN_SPAN, Span
+
+# ---------------------------------------------------------------- expressions
+
+SPAN = field(default=UNKNOWN_SPAN, compare=False, repr=False)
+
+
+@dataclass(frozen=True)
+class Num:
+    value: float
+    span: Span = SPAN
+
+
+@dataclass(frozen=True)
+class Name:
+    """An unresolved identifier in an arithmetic expression (constant, variable, `t`, `pi`)."""
+
+    id: str
+    span: Span = SPAN
+
+
+@dataclass(frozen=True)
+class Var:
+    """A resolved variable. role is one of "state", "input", "disturbance", "time"."""
+
+    name: str
+    role: str
+    span: Span = SPAN
+
+
+@dataclass(frozen=True)
+class BinOp:
+    """op is one of "+", "-", "*", "/", "^"."""
+
+    op: str
+    left: Expr
+    right: Expr
+    span: Span = SPAN
+
+
+@dataclass(frozen=True)
+class Neg:
+    operand: Expr
+    span: Span = SPAN
+
+
+@dataclass(frozen=True)
+class Call:
+    """func is one of sin cos tan sqrt exp abs min max."""
+
+    func: str
+    args: tuple[Expr, ...]
+    span: Span = SPAN
+
+
+Expr = Num | Name | Var | BinOp | Neg | Call
+
+FUNCTIONS = {"sin": 1, "cos": 1, "tan": 1, "sqrt": 1, "exp": 1, "abs": 1, "min": 2, "max": 2}
+
+# ------------------------------------------------------------------ formulas
+# Predicates (state sets) and temporal formulas share one node family: a prop
+# body is a formula without temporal operators.
+
+
+@dataclass(frozen=True)
+class TrueF:
+    span: Span = SPAN
+
+
+@dataclass(frozen=True)
+class FalseF:
+    span: Span = SPAN
+
+
+@dataclass(frozen=True)
+class PropRef:
+    name: str
+    span: Span = SPAN
+
+
+@dataclass(frozen=True)
+class InInterval:
+    """`expr in [lo, hi]` (closed interval)."""
+
+    expr: Expr
+    lo: Expr
+    hi: Expr
+    span: Span = SPAN
+
+
+@dataclass(frozen=True)
+class Compare:
+    """A chained comparison `e0 op0 e1 op1 e2 ...`; ops from "<", "<=", ">", ">=".
+
+    Sets are closed: `<` and `<=` denote the same (closed) set, so that the
+    complement of a predicate is the closure of its set-complement.
+    """
+
+    terms: tuple[Expr, ...]
+    ops: tuple[str, ...]
+    span: Span = SPAN
+
+
+@dataclass(frozen=True)
+class SetLiteral:
+    """An inline set `{ predicate }` inside a formula."""
+
+    body: Formula
+    span: Span = SPAN
+
+
+@dataclass(frozen=True)
+class Unary:
+    """op is one of "not", "G", "F", "X" (written in any spelling in the source)."""
+
+    op: str
+    arg: Formula
+    span: Span = SPAN
+
+
+@dataclass(frozen=True)
+class Binary:
+    """op is one of "and", "or", "implies", "iff", "U", "R", "W"."""
+
+    op: str
+    left: Formula
+    right: Formula
+    span: Span = SPAN
+
+
+Formula = TrueF | FalseF | PropRef | InInterval | Compare | SetLiteral | Unary | Binary
+
+UNARY_OPS = ("not", "G", "F", "X")
+BINARY_OPS = ("and", "or", "implies", "iff", "U", "R", "W")
+TEMPORAL_OPS = ("G", "F", "X", "U", "R", "W")
+
+# -------------------------------------------------------------- declarations
+
+
+@dataclass(frozen=True)
+class ConstDecl:
+    name: str
+    expr: Expr
+    value: float  # folded value (nan before resolution)
+    span: Span = SPAN
+
+
+@dataclass(frozen=True)
+class VarDecl:
+    """role is "state", "input" or "disturbance"; lo/hi are folded floats."""
+
+    name: str
+    role: str
+    lo: float
+    hi: float
+    periodic: bool = False
+    span: Span = SPAN
+    lo_expr: Expr | None = field(default=None, compare=False, repr=False)
+    hi_expr: Expr | None = field(default=None, compare=False, repr=False)
+
+
+@dataclass(frozen=True)
+class Equation:
+    """`x' = rhs` (kind "'", continuous time) or `x+ = rhs` (kind "+", discrete time)."""
+
+    state: str
+    kind: str
+    rhs: Expr
+    span: Span = SPAN
+
+
+@dataclass(frozen=True)
+class System:
+    name: str
+    states: tuple[VarDecl, ...]
+    inputs: tuple[VarDecl, ...]
+    disturbances: tuple[VarDecl, ...]
+    equations: tuple[Equation, ...]  # after resolution: one per state, in state order
+    span: Span = SPAN
+
+    @property
+    def time(self) -> str:
+        """"continuous" for x' equations, "discrete" for x+ equations."""
+        return "discrete" if self.equations and self.equations[0].kind == "+" else "continuous"
+
+
+@dataclass(frozen=True)
+class PropDecl:
+    name: str
+    body: Formula
+    span: Span = SPAN
+
+
+@dataclass(frozen=True)
+class SpecDecl:
+    name: str
+    body: Formula
+    span: Span = SPAN
+
+
+OptionValue = float | int | str | tuple  # tuple of OptionValue for lists
+
+
+@dataclass(frozen=True)
+class Option:
+    key: str
+    value: OptionValue
+    span: Span = SPAN
+
+
+@dataclass(frozen=True)
+class BackendBlock:
+    name: str  # "hj" or "hz"
+    options: tuple[Option, ...]
+    span: Span = SPAN
+
+    def as_dict(self) -> dict[str, OptionValue]:
+        return {o.key: o.value for o in self.options}
+
+
+@dataclass(frozen=True)
+class SpecFile:
+    path: str
+    logic: str | None  # "ltl", "ltl_ct" or None (backend default)
+    consts: tuple[ConstDecl, ...]
+    system: System | None
+    props: tuple[PropDecl, ...]
+    specs: tuple[SpecDecl, ...]
+    horizon: float | None
+    backends: tuple[BackendBlock, ...]
+    span: Span = SPAN
+    source: str = field(default="", compare=False, repr=False)
+    logic_span: Span = SPAN
+    horizon_span: Span = SPAN
+
+    def prop(self, name: str) -> PropDecl:
+        return next(p for p in self.props if p.name == name)
+
+    def spec(self, name: str) -> SpecDecl:
+        return next(s for s in self.specs if s.name == name)
+
+    def backend(self, name: str) -> BackendBlock | None:
+        return next((b for b in self.backends if b.name == name), None)
