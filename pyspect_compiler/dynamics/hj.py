@@ -1,0 +1,92 @@
+"""The HJ model: continuous dynamics compiled to JAX callables over a grid."""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+
+import jax.numpy as jnp
+import numpy as np
+
+from ..diagnostics import CompileError
+from ..frontend.ast import Expr, System, VarDecl
+from .equations import equations_in_state_order, reject_time_varying
+from .jaxgen import JaxFn, to_jax
+from .model import HJSystem
+from .monotone import check_vertex_optimal
+from .symbolic import affine_decompose, simplify
+
+
+def _bounds(decls: Sequence[VarDecl]) -> tuple[np.ndarray, np.ndarray]:
+    return (np.array([d.lo for d in decls], dtype=float),
+            np.array([d.hi for d in decls], dtype=float))
+
+
+def _evaluator(names: Sequence[str], exprs: Sequence[Expr]) -> Callable[[Sequence], list]:
+    """values -> [expr_i(values)], every result broadcast to the values' common shape.
+
+    The broadcast matters for constant entries (e.g. a gain of 1), which would
+    otherwise come back as 0-d arrays while the runtime indexes grid shapes.
+    """
+    fns: list[JaxFn] = [to_jax(e) for e in exprs]
+    names = tuple(names)
+
+    def evaluate(values: Sequence) -> list:
+        values = [jnp.asarray(v) for v in values]
+        env = dict(zip(names, values, strict=True))
+        shape = jnp.broadcast_shapes(*(v.shape for v in values)) if values else ()
+        return [jnp.broadcast_to(fn(env), shape) for fn in fns]
+
+    return evaluate
+
+
+def _affine_parts(system: System, rhs: Sequence[Expr], states: tuple[str, ...]):
+    """drift, input_gain, dist_gain callables, or None when f is not input-affine."""
+    inputs = tuple(u.name for u in system.inputs)
+    dists = tuple(d.name for d in system.disturbances)
+    try:
+        parts = [affine_decompose(e, inputs + dists) for e in rhs]
+    except CompileError:
+        return None
+    drift = _evaluator(states, [rest for _, rest in parts])
+    n = len(rhs)
+
+    def gain(names: tuple[str, ...]) -> Callable[[Sequence], list]:
+        flat = _evaluator(states, [coeffs[w] for coeffs, _ in parts for w in names])
+        width = len(names)
+        return lambda zs: _rows(flat(zs), n, width)
+
+    return drift, gain(inputs), gain(dists)
+
+
+def _rows(flat: list, n: int, width: int) -> list:
+    return [flat[i * width:(i + 1) * width] for i in range(n)]
+
+
+def hj_system(system: System) -> HJSystem:
+    """The HJ model of a continuous-time system (CompileError when HJ cannot solve it)."""
+    equations = equations_in_state_order(system)
+    if equations and equations[0].kind == "+":
+        raise CompileError("HJ needs continuous-time dynamics", equations[0].span,
+                           "write the equations as x' = ..., or use backend hz")
+    reject_time_varying(equations, "hj")
+    rhs = [simplify(eq.rhs) for eq in equations]
+    states = tuple(s.name for s in system.states)
+    inputs = tuple(u.name for u in system.inputs)
+    dists = tuple(d.name for d in system.disturbances)
+    affine = _affine_parts(system, rhs, states)
+    if affine is None:
+        check_vertex_optimal(system, rhs)
+    flat_flow = _evaluator(states + inputs + dists, rhs)
+    state_lo, state_hi = _bounds(system.states)
+    u_lo, u_hi = _bounds(system.inputs)
+    d_lo, d_hi = _bounds(system.disturbances)
+    drift, input_gain, dist_gain = affine if affine else (None, None, None)
+    return HJSystem(
+        state_names=states, input_names=inputs, dist_names=dists,
+        state_lo=state_lo, state_hi=state_hi,
+        periodic=tuple(bool(s.periodic) for s in system.states),
+        u_lo=u_lo, u_hi=u_hi, d_lo=d_lo, d_hi=d_hi,
+        affine=affine is not None,
+        drift=drift, input_gain=input_gain, dist_gain=dist_gain,
+        flow=lambda zs, us, ds: flat_flow([*zs, *us, *ds]),
+    )
