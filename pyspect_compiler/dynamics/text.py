@@ -47,7 +47,7 @@ def to_text(expr: Expr) -> str:
         p = _PREC[expr.op]
         if expr.op == "^":
             left = _wrap(expr.left, _prec(expr.left) <= p)
-            right = _wrap(expr.right, _prec(expr.right) < p)
+            right = _wrap(expr.right, _prec(expr.right) < _NEG_PREC)  # 2^-x reads back
             return f"{left}^{right}"
         left = _wrap(expr.left, _prec(expr.left) < p)
         right = _wrap(expr.right, _prec(expr.right) < p
