@@ -17,7 +17,7 @@ from collections.abc import Mapping, Sequence
 from ..diagnostics import CompileError
 from ..frontend.ast import BinOp, Expr, Neg, System
 from .interval import Interval, Undefined, interval
-from .symbolic import ONE, affine_decompose, diff, free_vars
+from .symbolic import ONE, affine_decompose, diff, free_vars, simplify
 from .text import format_number, to_text
 
 VERTEX_HINT = ("HJ needs dynamics that are control-affine, or in which each input and "
@@ -57,7 +57,7 @@ def _product(parts: list[tuple[Expr, int]]) -> Expr:
     out: Expr = ONE
     for f, k in parts:
         out = BinOp("*" if k > 0 else "/", out, f)
-    return out
+    return simplify(out)
 
 
 def _keeps_sign(expr: Expr, is_denominator: bool, box: Mapping[str, Interval]) -> bool:

@@ -106,6 +106,11 @@ def col(text: str, fragment: str) -> Span:
     return Span(FILE, 1, start + 1, 1, start + 1 + len(fragment))
 
 
+def equation_span(k: int) -> Span:
+    """The span `system` gives its k-th equation (0-based)."""
+    return Span(FILE, 20 + k, 1, 20 + k, 30)
+
+
 def system(states: dict, equations: dict[str, str], inputs: dict | None = None,
            dists: dict | None = None, consts: dict | None = None, kind: str = "'",
            periodic: tuple[str, ...] = ()) -> System:
@@ -119,6 +124,7 @@ def system(states: dict, equations: dict[str, str], inputs: dict | None = None,
                              Span(FILE, 2 + k, 1, 2 + k, 10))
                      for k, (n, (lo, hi)) in enumerate(boxes.items()))
 
-    eqs = tuple(Equation(s, kind, expr(rhs, roles, consts)) for s, rhs in equations.items())
+    eqs = tuple(Equation(s, kind, expr(rhs, roles, consts), Span(FILE, 20 + k, 1, 20 + k, 30))
+                for k, (s, rhs) in enumerate(equations.items()))
     return System("sys", decls(states, "state"), decls(inputs, "input"),
                   decls(dists, "disturbance"), eqs)

@@ -108,7 +108,8 @@ def test_affine_decompose_reconstructs_the_expression() -> None:
     ("x + u*w", "u*w", "the input 'u' enters non-linearly through u*w"),
     ("3*u^2", "u^2", "the input 'u' enters non-linearly through u^2"),
     ("x/(u + 1)", "x/(u + 1)", "the input 'u' enters non-linearly through x/(u + 1)"),
-    ("sin(x + 2*d)", "sin(x + 2*d)", "the disturbance 'd' enters non-linearly through sin(x + 2*d)"),
+    ("sin(x + 2*d)", "sin(x + 2*d)",
+     "the disturbance 'd' enters non-linearly through sin(x + 2*d)"),
     ("cos(u^2)", "u^2", "the input 'u' enters non-linearly through u^2"),
 ])
 def test_affine_decompose_errors_name_the_term_at_its_span(text, term, message) -> None:
