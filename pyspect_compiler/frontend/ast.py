@@ -18,13 +18,19 @@ from ..diagnostics import UNKNOWN_SPAN, Span
 
 # ---------------------------------------------------------------- expressions
 
-SPAN = field(default=UNKNOWN_SPAN, compare=False, repr=False)
+def span_field() -> Span:
+    """A span field, excluded from equality and repr. One Field object per use: a Field shared
+    between attributes is renamed by each dataclass that uses it (breaking fields()/replace())."""
+    return field(default=UNKNOWN_SPAN, compare=False, repr=False)
+
+
+SPAN = span_field()  # kept for compatibility; do not use in new fields (see span_field)
 
 
 @dataclass(frozen=True)
 class Num:
     value: float
-    span: Span = SPAN
+    span: Span = span_field()
 
 
 @dataclass(frozen=True)
@@ -32,7 +38,7 @@ class Name:
     """An unresolved identifier in an arithmetic expression (constant, variable, `t`, `pi`)."""
 
     id: str
-    span: Span = SPAN
+    span: Span = span_field()
 
 
 @dataclass(frozen=True)
@@ -41,7 +47,7 @@ class Var:
 
     name: str
     role: str
-    span: Span = SPAN
+    span: Span = span_field()
 
 
 @dataclass(frozen=True)
@@ -51,13 +57,13 @@ class BinOp:
     op: str
     left: Expr
     right: Expr
-    span: Span = SPAN
+    span: Span = span_field()
 
 
 @dataclass(frozen=True)
 class Neg:
     operand: Expr
-    span: Span = SPAN
+    span: Span = span_field()
 
 
 @dataclass(frozen=True)
@@ -66,7 +72,7 @@ class Call:
 
     func: str
     args: tuple[Expr, ...]
-    span: Span = SPAN
+    span: Span = span_field()
 
 
 Expr = Num | Name | Var | BinOp | Neg | Call
@@ -80,18 +86,18 @@ FUNCTIONS = {"sin": 1, "cos": 1, "tan": 1, "sqrt": 1, "exp": 1, "abs": 1, "min":
 
 @dataclass(frozen=True)
 class TrueF:
-    span: Span = SPAN
+    span: Span = span_field()
 
 
 @dataclass(frozen=True)
 class FalseF:
-    span: Span = SPAN
+    span: Span = span_field()
 
 
 @dataclass(frozen=True)
 class PropRef:
     name: str
-    span: Span = SPAN
+    span: Span = span_field()
 
 
 @dataclass(frozen=True)
@@ -101,7 +107,7 @@ class InInterval:
     expr: Expr
     lo: Expr
     hi: Expr
-    span: Span = SPAN
+    span: Span = span_field()
 
 
 @dataclass(frozen=True)
@@ -114,7 +120,7 @@ class Compare:
 
     terms: tuple[Expr, ...]
     ops: tuple[str, ...]
-    span: Span = SPAN
+    span: Span = span_field()
 
 
 @dataclass(frozen=True)
@@ -122,7 +128,7 @@ class SetLiteral:
     """An inline set `{ predicate }` inside a formula."""
 
     body: Formula
-    span: Span = SPAN
+    span: Span = span_field()
 
 
 @dataclass(frozen=True)
@@ -131,7 +137,8 @@ class Unary:
 
     op: str
     arg: Formula
-    span: Span = SPAN
+    span: Span = span_field()
+    op_span: Span = field(default=UNKNOWN_SPAN, compare=False, repr=False)  # the operator token
 
 
 @dataclass(frozen=True)
@@ -141,7 +148,8 @@ class Binary:
     op: str
     left: Formula
     right: Formula
-    span: Span = SPAN
+    span: Span = span_field()
+    op_span: Span = field(default=UNKNOWN_SPAN, compare=False, repr=False)  # the operator token
 
 
 Formula = TrueF | FalseF | PropRef | InInterval | Compare | SetLiteral | Unary | Binary
@@ -158,7 +166,7 @@ class ConstDecl:
     name: str
     expr: Expr
     value: float  # folded value (nan before resolution)
-    span: Span = SPAN
+    span: Span = span_field()
 
 
 @dataclass(frozen=True)
@@ -170,7 +178,7 @@ class VarDecl:
     lo: float
     hi: float
     periodic: bool = False
-    span: Span = SPAN
+    span: Span = span_field()
     lo_expr: Expr | None = field(default=None, compare=False, repr=False)
     hi_expr: Expr | None = field(default=None, compare=False, repr=False)
 
@@ -182,7 +190,7 @@ class Equation:
     state: str
     kind: str
     rhs: Expr
-    span: Span = SPAN
+    span: Span = span_field()
 
 
 @dataclass(frozen=True)
@@ -192,7 +200,7 @@ class System:
     inputs: tuple[VarDecl, ...]
     disturbances: tuple[VarDecl, ...]
     equations: tuple[Equation, ...]  # after resolution: one per state, in state order
-    span: Span = SPAN
+    span: Span = span_field()
 
     @property
     def time(self) -> str:
@@ -204,14 +212,14 @@ class System:
 class PropDecl:
     name: str
     body: Formula
-    span: Span = SPAN
+    span: Span = span_field()
 
 
 @dataclass(frozen=True)
 class SpecDecl:
     name: str
     body: Formula
-    span: Span = SPAN
+    span: Span = span_field()
 
 
 OptionValue = float | int | str | tuple  # tuple of OptionValue for lists
@@ -221,14 +229,14 @@ OptionValue = float | int | str | tuple  # tuple of OptionValue for lists
 class Option:
     key: str
     value: OptionValue
-    span: Span = SPAN
+    span: Span = span_field()
 
 
 @dataclass(frozen=True)
 class BackendBlock:
     name: str  # "hj" or "hz"
     options: tuple[Option, ...]
-    span: Span = SPAN
+    span: Span = span_field()
 
     def as_dict(self) -> dict[str, OptionValue]:
         return {o.key: o.value for o in self.options}
@@ -244,10 +252,10 @@ class SpecFile:
     specs: tuple[SpecDecl, ...]
     horizon: float | None
     backends: tuple[BackendBlock, ...]
-    span: Span = SPAN
+    span: Span = span_field()
     source: str = field(default="", compare=False, repr=False)
-    logic_span: Span = SPAN
-    horizon_span: Span = SPAN
+    logic_span: Span = span_field()
+    horizon_span: Span = span_field()
 
     def prop(self, name: str) -> PropDecl:
         return next(p for p in self.props if p.name == name)
