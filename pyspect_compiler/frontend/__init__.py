@@ -1,0 +1,95 @@
+"""The front end: spec text -> resolved, frozen AST (`parse`), and formulas alone (`parse_formula`)."""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Mapping
+from pathlib import Path
+
+from ..diagnostics import CompileError, Span
+from . import ast
+from .formulas import FormulaRules, check_prop_cycles, resolve_formula
+from .resolve import predicate_scope, resolve_file
+from .syntax import parse_tree
+from .transform import to_ast
+
+__all__ = ["ast", "parse", "parse_formula", "parse_text", "read_spec"]
+
+
+def read_spec(path: str | os.PathLike) -> str:
+    """The text of a spec file; an unreadable file is a CompileError, not a traceback."""
+    try:
+        return Path(path).read_text(encoding="utf-8")
+    except UnicodeDecodeError as err:
+        raise CompileError(f"{path} is not UTF-8 text ({err.reason})", Span(str(path), 0, 0, 0, 0),
+                           hint="save the spec as UTF-8") from None
+    except OSError as err:
+        raise CompileError(f"cannot read {path}: {err.strerror}", Span(str(path), 0, 0, 0, 0),
+                           hint="check the file name") from None
+
+
+def names_a_file(text: str) -> bool:
+    return "\n" not in text and len(text) < 4096 and os.path.isfile(text)
+
+
+def parse(text_or_path: str | os.PathLike, filename: str | None = None) -> ast.SpecFile:
+    """The resolved SpecFile of spec text, or of the file it names."""
+    if isinstance(text_or_path, os.PathLike) or names_a_file(text_or_path):
+        path = os.fspath(text_or_path)
+        return parse_text(read_spec(path), filename or path)
+    return parse_text(text_or_path, filename or "<string>")
+
+
+def parse_text(text: str, filename: str) -> ast.SpecFile:
+    """Parse and resolve spec text; every problem is a CompileError with a span."""
+    def run() -> ast.SpecFile:
+        items = to_ast(parse_tree(text, filename), filename, text)
+        return resolve_file(items, filename, text)
+
+    return guard_depth(run, filename, text)
+
+
+def guard_depth(run, filename: str, text: str):
+    """Pathologically deep nesting exhausts Python's stack: report it as a spec error."""
+    try:
+        return run()
+    except RecursionError:
+        raise CompileError("expression nested too deeply", Span(filename, 1, 1, 1, 2, text),
+                           hint="split it into several props") from None
+
+
+def parse_formula(text: str, props: Mapping[str, str | ast.Formula] | None = None,
+                  system: ast.System | None = None, logic: str | None = None,
+                  filename: str = "<formula>") -> ast.Formula:
+    """A resolved formula; `props` maps names to prop text or (unresolved or resolved) formulas.
+
+    Prop references stay `PropRef`s; each prop body is checked (a static set over the
+    system's states, no cycles), so that a caller can pair the formula with its props.
+    """
+    props = dict(props or {})
+    kinds = {name: "prop" for name in props}
+    if system is not None:
+        for var in system.states + system.inputs + system.disturbances:
+            kinds.setdefault(var.name, var.role)
+    scope = predicate_scope(kinds, {}, system)
+    bodies = {name: resolve_formula(prop_body(name, body), scope, FormulaRules(False))
+              for name, body in props.items()}
+    check_prop_cycles(bodies)
+    rules = FormulaRules(True, next_allowed=logic != "ltl_ct",
+                         next_error="X (next) is not in the logic ltl_ct")
+
+    def run() -> ast.Formula:
+        return resolve_formula(to_ast(parse_tree(text, filename, "formula_text"), filename, text),
+                               scope, rules)
+
+    return guard_depth(run, filename, text)
+
+
+def prop_body(name: str, body: str | ast.Formula) -> ast.Formula:
+    if not isinstance(body, str):
+        return body
+    file = f"<prop {name}>"
+    return guard_depth(lambda: to_ast(parse_tree(body, file, "formula_text"), file, body),
+                       file, body)
+
+

@@ -1,0 +1,186 @@
+"""The one schema of backend options: keys, types, defaults, allowed values.
+
+`pyspect check` validates `backend hj { ... }` / `backend hz { ... }` blocks
+against it (frontend/resolve.py), the CLI's `--set hj.grid=181,181` goes
+through `apply_overrides`, and the backends read their numerics with
+`backend_options(spec_file, "hj")`, defaults filled in and types normalized.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+
+from ..diagnostics import CompileError, Span
+from ..frontend.ast import BackendBlock, Option, OptionValue, SpecFile
+
+
+@dataclass(frozen=True)
+class OptionSpec:
+    """kind: "int", "float", "bool", "choice" or "int_list" (one int per state)."""
+
+    kind: str
+    default: OptionValue | None  # None for "int_list": the per-state default below
+    choices: tuple[str, ...] = ()
+    minimum: float | None = None
+    doc: str = ""
+
+
+DEFAULT_GRID_POINTS = 41
+
+SCHEMA: dict[str, dict[str, OptionSpec]] = {
+    "hj": {
+        "grid": OptionSpec("int_list", None, minimum=3,
+                           doc=f"grid points per state (default {DEFAULT_GRID_POINTS} each)"),
+        "accuracy": OptionSpec("choice", "weno5", ("first", "eno2", "weno3", "weno5"),
+                               doc="spatial derivative scheme"),
+        "integrator": OptionSpec("choice", "rk3", ("rk1", "rk2", "rk3"),
+                                 doc="TVD Runge-Kutta order in time"),
+        "time_samples": OptionSpec("int", 41, minimum=2, doc="samples of a tube over the horizon"),
+        "cfl": OptionSpec("float", 0.75, minimum=0.0, doc="CFL number of the time step"),
+        "dtype": OptionSpec("choice", "float32", ("float32", "float64"), doc="array precision"),
+    },
+    "hz": {
+        "dt": OptionSpec("float", 0.5, minimum=0.0, doc="time step of the discretization (s)"),
+        "tubes": OptionSpec("bool", True, doc="compute temporal operators as tubes"),
+        "reduction": OptionSpec("choice", "exact", ("exact", "none", "under"),
+                                doc="generator/constraint reduction"),
+    },
+}
+
+BACKENDS = tuple(SCHEMA)
+
+
+def check_backend_name(name: str, span: Span) -> None:
+    if name not in SCHEMA:
+        raise CompileError(f"unknown backend '{name}'", span,
+                           hint="valid backends: " + ", ".join(BACKENDS))
+
+
+def check_option(backend: str, option: Option, key_span: Span, n_states: int | None) -> None:
+    """Raise a CompileError unless `option` is a valid option of `backend`."""
+    schema = SCHEMA[backend]
+    if option.key not in schema:
+        raise CompileError(f"unknown option '{option.key}' for backend {backend}", key_span,
+                           hint="valid keys: " + ", ".join(schema))
+    normalize(schema[option.key], option, n_states)
+
+
+def normalize(spec: OptionSpec, option: Option, n_states: int | None) -> OptionValue:
+    """The option's value in its canonical Python type; CompileError when it has the wrong one."""
+    value, where = option.value, f"option '{option.key}'"
+    if spec.kind == "int_list":
+        items = value if isinstance(value, tuple) else (value,)
+        if not items or not all(is_int(v) for v in items):
+            raise type_error(option, f"{where} needs a list of integers, e.g. [91, 91]")
+        if n_states is not None and len(items) != n_states:
+            raise type_error(option, f"{where} has {len(items)} entries but the system has "
+                                     f"{n_states} states", "give one entry per state")
+        if any(v < spec.minimum for v in items):
+            raise type_error(option, f"{where} needs at least {spec.minimum:g} points per state")
+        return tuple(int(v) for v in items)
+    if spec.kind == "int":
+        if not is_int(value) or value < spec.minimum:
+            raise type_error(option, f"{where} needs an integer >= {spec.minimum:g}")
+        return int(value)
+    if spec.kind == "float":
+        if not is_number(value) or value <= spec.minimum:
+            raise type_error(option, f"{where} needs a number > {spec.minimum:g}")
+        return float(value)
+    if spec.kind == "bool":
+        if not isinstance(value, bool):
+            raise type_error(option, f"{where} needs true or false")
+        return value
+    if not isinstance(value, str) or value not in spec.choices:
+        raise type_error(option, f"{where} must be one of " + ", ".join(spec.choices))
+    return value
+
+
+def is_int(value: object) -> bool:
+    return isinstance(value, int) and not isinstance(value, bool)
+
+
+def is_number(value: object) -> bool:
+    return isinstance(value, int | float) and not isinstance(value, bool)
+
+
+def type_error(option: Option, message: str, hint: str = "") -> CompileError:
+    return CompileError(message, option.span,
+                        hint=hint or f"write e.g. `{option.key} = {example(option.key)};`")
+
+
+def example(key: str) -> str:
+    for schema in SCHEMA.values():
+        if key in schema:
+            spec = schema[key]
+            if spec.kind == "int_list":
+                return "[91, 91]"
+            if spec.kind == "bool":
+                return "true"
+            return str(spec.default)
+    return "..."
+
+
+def backend_options(spec_file: SpecFile, backend: str) -> dict[str, OptionValue]:
+    """Every option of `backend`: the spec's values over the defaults, normalized."""
+    schema = SCHEMA[backend]
+    n_states = len(spec_file.system.states) if spec_file.system else None
+    block = spec_file.backend(backend)
+    given = {o.key: o for o in block.options} if block else {}
+    out: dict[str, OptionValue] = {}
+    for key, spec in schema.items():
+        if key in given:
+            out[key] = normalize(spec, given[key], n_states)
+        elif spec.kind == "int_list":
+            out[key] = (DEFAULT_GRID_POINTS,) * (n_states or 0)
+        else:
+            out[key] = spec.default
+    return out
+
+
+def apply_overrides(spec_file: SpecFile, overrides: list[str]) -> SpecFile:
+    """The spec with each `backend.key=value` (the CLI's --set) replacing or adding an option."""
+    n_states = len(spec_file.system.states) if spec_file.system else None
+    blocks = {b.name: b for b in spec_file.backends}
+    for text in overrides:
+        backend, key, value_text, key_span, value_span = split_override(text)
+        check_backend_name(backend, key_span)
+        if not value_text.strip():
+            raise CompileError(f"--set {backend}.{key} has no value", value_span,
+                               hint=f"write e.g. --set {backend}.{key}={example(key)}")
+        value = parse_override_value(text, len(text) - len(value_text))
+        option = Option(key, value, value_span)
+        check_option(backend, option, key_span, n_states)
+        block = blocks.get(backend, BackendBlock(backend, (), key_span))
+        kept = tuple(o for o in block.options if o.key != key)
+        blocks[backend] = replace(block, options=kept + (option,))
+    ordered = tuple(blocks[name] for name in BACKENDS if name in blocks)
+    return replace(spec_file, backends=ordered)
+
+
+def parse_override_value(text: str, start: int) -> OptionValue:
+    """Parse text[start:] as an option value, with error columns counted in the whole `text`."""
+    from ..frontend.syntax import parse_tree
+    from ..frontend.transform import to_ast
+
+    padded = " " * start + text[start:]  # keeps columns aligned with the command line
+    try:
+        return to_ast(parse_tree(padded, "<--set>", start="override_value"), "<--set>", text)
+    except CompileError as err:
+        raise CompileError(err.message, replace(err.span, source=text), err.hint) from None
+
+
+def split_override(text: str) -> tuple[str, str, str, Span, Span]:
+    """`hj.grid=181,181` -> ("hj", "grid", "181,181", key span, value span) on file <--set>."""
+    whole = Span("<--set>", 1, 1, 1, len(text) + 1, text)
+    name, eq, value = text.partition("=")
+    backend, dot, key = name.strip().partition(".")
+    if not eq or not dot or not backend or not key:
+        raise CompileError(f"malformed override '{text}'", whole,
+                           hint="write BACKEND.KEY=VALUE, e.g. --set hj.grid=181,181")
+    key_col = text.index(key, len(backend) + 1) + 1
+    key_span = Span("<--set>", 1, key_col, 1, key_col + len(key), text)
+    if backend not in SCHEMA:
+        key_span = Span("<--set>", 1, 1, 1, len(backend) + 1, text)
+    value_col = len(name) + 2
+    value_span = Span("<--set>", 1, value_col, 1, max(value_col + 1, len(text) + 1), text)
+    return backend, key.strip(), value, key_span, value_span

@@ -1,0 +1,143 @@
+"""Resolution of formulas (prop and spec bodies) and of prop references.
+
+Predicates are checked here: they use states and `t` only, must be affine,
+and constant intervals must not be empty. Prop references must name props;
+cycles among props are reported at the reference that closes them.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from ..diagnostics import CompileError, Span
+from . import ast as A
+from .fold import ROLE_WORDS, Scope, affine_degree, fold
+
+TEMPORAL_WORDS = {"G": "G (always)", "F": "F (eventually)", "X": "X (next)", "U": "U (until)",
+                  "R": "R (release)", "W": "W (weak until)"}
+
+
+@dataclass
+class FormulaRules:
+    """What a formula may contain: temporal operators at all (not in props), and X."""
+
+    temporal: bool
+    next_allowed: bool = True
+    next_error: str = ""
+
+
+def resolve_formula(f: A.Formula, scope: Scope, rules: FormulaRules) -> A.Formula:
+    if isinstance(f, A.TrueF | A.FalseF):
+        return f
+    if isinstance(f, A.PropRef):
+        check_prop_ref(f, scope)
+        return f
+    if isinstance(f, A.SetLiteral):
+        return A.SetLiteral(resolve_formula(f.body, scope, rules), f.span)
+    if isinstance(f, A.InInterval):
+        return resolve_interval(f, scope)
+    if isinstance(f, A.Compare):
+        return resolve_compare(f, scope)
+    if isinstance(f, A.Unary):
+        check_operator(f.op, f, rules)
+        return A.Unary(f.op, resolve_formula(f.arg, scope, rules), f.span, f.op_span)
+    check_operator(f.op, f, rules)
+    return A.Binary(f.op, resolve_formula(f.left, scope, rules),
+                    resolve_formula(f.right, scope, rules), f.span, f.op_span)
+
+
+def check_operator(op: str, node: A.Unary | A.Binary, rules: FormulaRules) -> None:
+    if op not in A.TEMPORAL_OPS:
+        return
+    if not rules.temporal:
+        raise CompileError(f"temporal operator {TEMPORAL_WORDS[op]} in a proposition",
+                           node.op_span, hint="a prop is a set of states; put temporal "
+                                              "operators in a `spec`")
+    if op == "X" and not rules.next_allowed:
+        raise CompileError(rules.next_error, node.op_span,
+                           hint="continuous time has no next step: drop `logic ltl_ct;` "
+                                "to use X on a discrete-time backend, or rewrite without X")
+
+
+def check_prop_ref(ref: A.PropRef, scope: Scope) -> None:
+    name = ref.name
+    kind = "time" if name == "t" else "const" if name == "pi" else scope.kinds.get(name)
+    if kind == "prop":
+        return
+    if kind is None:
+        props = sorted(n for n, k in scope.kinds.items() if k == "prop")
+        raise CompileError(f"undefined proposition '{name}'", ref.span,
+                           hint=f"declare it with `prop {name} = ...;`"
+                                + (f" (props: {', '.join(props)})" if props else ""))
+    hint = ("formulas refer to propositions, not to specs" if kind == "spec" else
+            f"a formula needs a set: write a predicate such as `{name} < 0`")
+    raise CompileError(f"{ROLE_WORDS[kind]} '{name}' is not a proposition", ref.span, hint=hint)
+
+
+def resolve_terms(exprs: tuple[A.Expr, ...], scope: Scope) -> tuple[A.Expr, ...]:
+    out = tuple(fold(e, scope) for e in exprs)
+    for e in out:
+        affine_degree(e)
+    return out
+
+
+def resolve_interval(f: A.InInterval, scope: Scope) -> A.InInterval:
+    expr, lo, hi = resolve_terms((f.expr, f.lo, f.hi), scope)
+    if isinstance(lo, A.Num) and isinstance(hi, A.Num) and lo.value > hi.value:
+        raise CompileError(f"empty interval [{lo.value:g}, {hi.value:g}]",
+                           join_spans(lo.span, hi.span), hint="write the lower bound first")
+    return A.InInterval(expr, lo, hi, f.span)
+
+
+def join_spans(first: Span, last: Span) -> Span:
+    return Span(first.file, first.line, first.col, last.end_line, last.end_col, first.source)
+
+
+def resolve_compare(f: A.Compare, scope: Scope) -> A.Compare:
+    terms = resolve_terms(f.terms, scope)
+    check_chain_not_empty(terms, f.ops, f)
+    return A.Compare(terms, f.ops, f.span)
+
+
+def check_chain_not_empty(terms: tuple[A.Expr, ...], ops: tuple[str, ...], f: A.Compare) -> None:
+    """`5 <= x <= 1` is empty: constant terms of a monotone chain must be ordered."""
+    increasing = all(op[0] == "<" for op in ops)
+    if not (increasing or all(op[0] == ">" for op in ops)):
+        return
+    numbers = [t.value for t in terms if isinstance(t, A.Num)]
+    ordered = numbers == sorted(numbers, reverse=not increasing)
+    if not ordered:
+        raise CompileError("comparison chain describes an empty set", f.span,
+                           hint="order the bounds, e.g. `0 <= x <= 40`")
+
+
+def prop_references(f: A.Formula) -> list[A.PropRef]:
+    """The prop references of a formula, in source order."""
+    if isinstance(f, A.PropRef):
+        return [f]
+    if isinstance(f, A.SetLiteral):
+        return prop_references(f.body)
+    if isinstance(f, A.Unary):
+        return prop_references(f.arg)
+    if isinstance(f, A.Binary):
+        return prop_references(f.left) + prop_references(f.right)
+    return []
+
+
+def check_prop_cycles(props: dict[str, A.Formula]) -> None:
+    """A CompileError at the reference that closes the first cycle, in declaration order."""
+    done: set[str] = set()
+
+    def visit(name: str, path: list[str]) -> None:
+        for ref in prop_references(props[name]):
+            if ref.name in path:
+                cycle = " -> ".join(path[path.index(ref.name):] + [ref.name])
+                raise CompileError(f"proposition '{ref.name}' refers to itself ({cycle})",
+                                   ref.span, hint="a prop cannot be defined in terms of itself")
+            if ref.name in props and ref.name not in done:
+                visit(ref.name, path + [ref.name])
+        done.add(name)
+
+    for name in props:
+        if name not in done:
+            visit(name, [name])

@@ -1,0 +1,130 @@
+"""The Lark parser of spec.lark and the translation of its errors into CompileErrors.
+
+A syntax error points at the offending token and says, in words, what the
+parser expected there ("expected a formula", "expected ';'"), instead of
+Lark's list of terminal names.
+"""
+
+from __future__ import annotations
+
+from functools import cache
+from importlib import resources
+
+from lark import Lark, Tree
+from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput, UnexpectedToken
+
+from ..diagnostics import CompileError, Span
+
+# Terminals whose presence in the expected set identifies what the parser wanted.
+FORMULA_STARTERS = {"BANG", "NOT", "TRUE", "FALSE", "LBRACE"}
+EXPRESSION_STARTERS = {"NAME", "NUMBER", "LPAR", "MINUS"}
+DECLARATION_STARTERS = {"LOGIC", "CONST", "SYSTEM", "PROP", "SPEC", "HORIZON", "BACKEND"}
+SYSTEM_STARTERS = {"STATE", "INPUT", "DISTURBANCE"}
+
+WORDS = {"NAME": "a name", "NUMBER": "a number", "STRING": "a string", "CMP": "a comparison",
+         "$END": "the end of the file", "PERIODIC": "'periodic'"}
+
+
+@cache
+def spec_parser() -> Lark:
+    """The LALR parser (strict: any grammar conflict or terminal collision is an error)."""
+    text = resources.files("pyspect_compiler.grammars").joinpath("spec.lark").read_text("utf-8")
+    return Lark(text, parser="lalr", lexer="contextual", strict=True, propagate_positions=True,
+                start=["start", "formula_text", "override_value"], maybe_placeholders=True)
+
+
+def parse_tree(text: str, file: str, start: str = "start") -> Tree:
+    """Parse `text`; any Lark error becomes a CompileError at the offending text."""
+    try:
+        return spec_parser().parse(text, start=start)
+    except UnexpectedInput as err:
+        raise syntax_error(err, text, file) from None
+
+
+def syntax_error(err: UnexpectedInput, text: str, file: str) -> CompileError:
+    if isinstance(err, UnexpectedCharacters):
+        return unexpected_character(err, text, file)
+    if isinstance(err, UnexpectedToken | UnexpectedEOF):
+        token = getattr(err, "token", None)
+        expected = set(getattr(err, "expected", ()) or ())
+        if token is None or token.type == "$END":
+            span = end_span(text, file)
+            return CompileError(f"unexpected end of file; expected {describe(expected)}", span,
+                                hint=hint_for(expected))
+        span = Span(file, token.line, token.column, token.end_line, token.end_column, text)
+        if text.startswith("/*", token.start_pos):
+            return CompileError("unterminated comment", span, hint="close it with */")
+        return CompileError(f"unexpected {show_token(token)}; expected {describe(expected)}",
+                            span, hint=hint_for(expected))
+    return CompileError("syntax error", end_span(text, file))
+
+
+def unexpected_character(err: UnexpectedCharacters, text: str, file: str) -> CompileError:
+    char = text[err.pos_in_stream] if err.pos_in_stream < len(text) else ""
+    span = Span(file, err.line, err.column, err.line, err.column + 1, text)
+    if text.startswith("/*", err.pos_in_stream):
+        return CompileError("unterminated comment", span, hint="close it with */")
+    if char == '"':
+        return CompileError("unterminated string", span, hint='close the string with "')
+    return CompileError(f"unexpected character {char!r}", span,
+                        hint="identifiers are ASCII letters, digits and _; "
+                             "see DESIGN.md §3 for the operators")
+
+
+def end_span(text: str, file: str) -> Span:
+    lines = text.split("\n")
+    line = len(lines)
+    col = len(lines[-1]) + 1
+    return Span(file, line, col, line, col + 1, text)
+
+
+def show_token(token) -> str:
+    if token.type == "NAME":
+        return f"name '{token}'"
+    if token.type == "NUMBER":
+        return f"number {token}"
+    return repr(str(token))
+
+
+def describe(expected: set[str]) -> str:
+    """What the parser wanted, in words."""
+    if expected & FORMULA_STARTERS and "NAME" in expected:
+        return "a formula"
+    if EXPRESSION_STARTERS <= expected:
+        return "an expression"
+    if expected & DECLARATION_STARTERS:
+        return "a declaration (logic, const, system, prop, spec, horizon, backend)"
+    if expected & SYSTEM_STARTERS:
+        return "a state, input or disturbance declaration, an equation, or '}'"
+    if "SEMICOLON" in expected and len(expected) > 3:
+        return "an operator or ';'"
+    names = sorted(terminal_text(t) for t in expected)
+    if len(names) == 1:
+        return names[0]
+    return "one of " + ", ".join(names[:8])
+
+
+def terminal_text(name: str) -> str:
+    if name in WORDS:
+        return WORDS[name]
+    try:
+        pattern = spec_parser().get_terminal(name).pattern
+    except KeyError:
+        return name
+    return repr(pattern.value) if pattern.type == "str" else name.lower()
+
+
+def hint_for(expected: set[str]) -> str:
+    what = describe(expected)
+    if what == "a formula":
+        return ("an operator needs an operand here: a proposition name, a predicate such as "
+                "`x in [a, b]`, or true/false")
+    if what == "an expression":
+        return "write a number, a constant, a variable or a parenthesized expression"
+    if what.startswith("a declaration"):
+        return "a spec file is a sequence of declarations, each ending with ';'"
+    if what.startswith("a state"):
+        return "a system holds `state x in [lo, hi];`, `input u in [lo, hi];` and `x' = expr;`"
+    if "SEMICOLON" in expected:
+        return "every declaration ends with ';'"
+    return "see the language reference in DESIGN.md §3"
