@@ -5,8 +5,9 @@ from .jaxgen import to_jax
 from .linear import linear_matrices, linear_system, zoh
 from .model import HJSystem, LinearSystem
 from .symbolic import affine_decompose, diff, free_vars, simplify
+from .text import to_python, to_text
 
 __all__ = [
     "HJSystem", "LinearSystem", "affine_decompose", "diff", "free_vars", "hj_system",
-    "linear_matrices", "linear_system", "simplify", "to_jax", "zoh",
+    "linear_matrices", "linear_system", "simplify", "to_jax", "to_python", "to_text", "zoh",
 ]

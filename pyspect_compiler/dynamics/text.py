@@ -1,10 +1,13 @@
-"""Render a resolved expression back to spec-like text (for error messages).
+"""Render a resolved expression as spec text (error messages) or Python (codegen).
 
 Parentheses are minimal for the grammar's precedence (+ - < * / < unary - < ^,
 with ^ right-associative), so a message quotes a term the way a user writes it.
 """
 
 from __future__ import annotations
+
+import math
+from collections.abc import Callable
 
 from ..frontend.ast import BinOp, Call, Expr, Name, Neg, Num, Var
 
@@ -15,7 +18,7 @@ _ATOM_PREC = 5
 
 def format_number(value: float) -> str:
     """`2` for integral values, `0.3` otherwise (shortest round-trip repr)."""
-    if value == int(value) and abs(value) < 1e15:
+    if math.isfinite(value) and value == int(value) and abs(value) < 1e15:
         return str(int(value))
     return repr(float(value))
 
@@ -28,30 +31,65 @@ def _prec(expr: Expr) -> int:
     return _ATOM_PREC
 
 
-def _wrap(expr: Expr, needs_parens: bool) -> str:
-    text = to_text(expr)
-    return f"({text})" if needs_parens else text
+class _Style:
+    """How leaves, calls and operators are spelled: spec text or Python source."""
+
+    def __init__(self, python: bool = False, name_of=None, module: str = "jnp") -> None:
+        self.python, self.module = python, module
+        self.name_of = name_of or (lambda name: name)
+
+    def call(self, func: str, args: list[str]) -> str:
+        if not self.python:
+            return f"{func}({', '.join(args)})"
+        if func == "ifle":  # internal: x where a <= b else y
+            a, b, x, y = args
+            return f"{self.module}.where({a} <= {b}, {x}, {y})"
+        name = {"min": "minimum", "max": "maximum"}.get(func, func)
+        return f"{self.module}.{name}({', '.join(args)})"
+
+    def op(self, op: str) -> str:
+        if not self.python:
+            return f" {op} " if op in "+-" else op
+        return " ** " if op == "^" else f" {op} "
+
+
+def _render(expr: Expr, style: _Style) -> str:
+    def wrap(child: Expr, needs_parens: bool) -> str:
+        text = _render(child, style)
+        return f"({text})" if needs_parens else text
+
+    if isinstance(expr, Num):
+        return format_number(expr.value)
+    if isinstance(expr, Var | Name):
+        return style.name_of(expr.name if isinstance(expr, Var) else expr.id)
+    if isinstance(expr, Neg):
+        return "-" + wrap(expr.operand, _prec(expr.operand) < _NEG_PREC)
+    if isinstance(expr, Call):
+        return style.call(expr.func, [_render(a, style) for a in expr.args])
+    if isinstance(expr, BinOp):
+        p = _PREC[expr.op]
+        if expr.op == "^":  # right-associative; 2^-x reads back in both languages
+            left = wrap(expr.left, _prec(expr.left) <= p)
+            right = wrap(expr.right, _prec(expr.right) < _NEG_PREC)
+        else:
+            left = wrap(expr.left, _prec(expr.left) < p)
+            right = wrap(expr.right, _prec(expr.right) < p
+                         or (_prec(expr.right) == p and expr.op in "-/"))
+        return f"{left}{style.op(expr.op)}{right}"
+    raise TypeError(f"not an expression: {expr!r}")
 
 
 def to_text(expr: Expr) -> str:
     """The expression as source text, e.g. `v*tan(delta)/L` or `x - 2*y`."""
-    if isinstance(expr, Num):
-        return format_number(expr.value)
-    if isinstance(expr, Var | Name):
-        return expr.name if isinstance(expr, Var) else expr.id
-    if isinstance(expr, Neg):
-        return "-" + _wrap(expr.operand, _prec(expr.operand) < _NEG_PREC)
-    if isinstance(expr, Call):
-        return f"{expr.func}({', '.join(to_text(a) for a in expr.args)})"
-    if isinstance(expr, BinOp):
-        p = _PREC[expr.op]
-        if expr.op == "^":
-            left = _wrap(expr.left, _prec(expr.left) <= p)
-            right = _wrap(expr.right, _prec(expr.right) < _NEG_PREC)  # 2^-x reads back
-            return f"{left}^{right}"
-        left = _wrap(expr.left, _prec(expr.left) < p)
-        right = _wrap(expr.right, _prec(expr.right) < p
-                      or (_prec(expr.right) == p and expr.op in "-/"))
-        sep = f" {expr.op} " if p == 1 else expr.op
-        return f"{left}{sep}{right}"
-    raise TypeError(f"not an expression: {expr!r}")
+    return _render(expr, _Style())
+
+
+def to_python(expr: Expr, name_of: Callable[[str], str] | None = None,
+              module: str = "jnp") -> str:
+    """The expression as a Python expression over `module` (jax.numpy or numpy).
+
+    For generated programs: `name_of` maps a variable to the Python name that
+    holds it (e.g. `lambda n: f"z[{i}]"`). Integral exponents print as ints so
+    `x ** 3` stays exact for negative x.
+    """
+    return _render(expr, _Style(python=True, name_of=name_of, module=module))
