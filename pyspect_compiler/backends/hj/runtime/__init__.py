@@ -1,0 +1,17 @@
+"""The HJ runtime: level-set reachability in JAX, called by generated programs.
+
+    from pyspect_compiler.backends.hj import runtime as rt
+    ctx = rt.HJContext(system, horizon=40.0, grid=(91, 91))
+    result = rt.realize(ctx, lambda ctx: {"safe": rt.rci(ctx, rt.box(ctx, {"x": (-50, 50)}))})
+"""
+
+from .context import ACCURACIES, DTYPES, HJContext, realize
+from .integrators import INTEGRATORS
+from .result import HJResult
+from .sets import box, complement, empty, halfspace, intersect, union, universe
+from .solver import rci, reach
+
+__all__ = [
+    "ACCURACIES", "DTYPES", "INTEGRATORS", "HJContext", "HJResult", "box", "complement",
+    "empty", "halfspace", "intersect", "rci", "reach", "realize", "union", "universe",
+]

@@ -1,0 +1,110 @@
+"""HJContext: the grid, time samples and solver options of one program; realize()."""
+
+from __future__ import annotations
+
+import copy
+from collections.abc import Callable, Sequence
+
+import jax
+import jax.numpy as jnp
+import numpy as np
+
+from ....dynamics.model import HJSystem
+from .grid import Grid
+from .hamiltonian import build_hamiltonian
+from .integrators import INTEGRATORS, cfl_substeps
+from .result import HJResult
+from .schemes import GHOSTS
+
+ACCURACIES = tuple(GHOSTS)
+DTYPES = ("float32", "float64")
+
+
+class HJContext:
+    """Everything a generated program needs before it builds sets.
+
+    The Hamiltonian, its Lax-Friedrichs bounds and the CFL step count are
+    computed here, once, on the host; nothing about them depends on the sets.
+    """
+
+    def __init__(self, system: HJSystem, horizon: float, grid: Sequence[int],
+                 accuracy: str = "weno5", integrator: str = "rk3", time_samples: int = 41,
+                 cfl: float = 0.75, dtype: str = "float32") -> None:
+        if accuracy not in ACCURACIES:
+            raise ValueError(f"unknown accuracy {accuracy!r}; "
+                             f"expected one of {', '.join(ACCURACIES)}")
+        if integrator not in INTEGRATORS:
+            raise ValueError(f"unknown integrator {integrator!r}; "
+                             f"expected one of {', '.join(INTEGRATORS)}")
+        if dtype not in DTYPES:
+            raise ValueError(f"unknown dtype {dtype!r}; expected one of {', '.join(DTYPES)}")
+        if not horizon > 0 or int(time_samples) < 2:
+            raise ValueError("need horizon > 0 and time_samples >= 2, "
+                             f"got {horizon}, {time_samples}")
+        if dtype == "float64" and not jax.config.jax_enable_x64:
+            jax.config.update("jax_enable_x64", True)  # float64 arrays need x64 mode in JAX
+        self.system = system
+        self.accuracy, self.integrator, self.dtype = accuracy, integrator, dtype
+        self.grid = Grid.over_box(system.state_names, system.state_lo, system.state_hi,
+                                  grid, system.periodic, dtype)
+        self.horizon = float(horizon)
+        self.times = np.linspace(0.0, self.horizon, int(time_samples)).astype(dtype)
+        self.hamiltonian = build_hamiltonian(system, self.grid, dtype)
+        interval = self.horizon / (int(time_samples) - 1)
+        self.substeps, self.dt = cfl_substeps(interval, self.hamiltonian.cfl_rate, cfl)
+        # depth of the universe (and height of the empty set): beyond any distance in the box
+        self.far = float(sum(h - lo for lo, h in zip(self.grid.lo, self.grid.hi, strict=True)))
+        self._axes: Sequence | None = None
+        self._times: object | None = None
+        self._compiled: dict = {}
+
+    def mesh(self) -> list:
+        """Coordinate arrays (traced inside realize) broadcasting to the grid."""
+        return self.grid.mesh(self._axes)
+
+    def times_array(self):
+        return self.times if self._times is None else self._times
+
+    def state_index(self, name: str) -> int:
+        try:
+            return self.grid.names.index(name)
+        except ValueError:
+            raise ValueError(f"unknown state {name!r}; states are {', '.join(self.grid.names)}") \
+                from None
+
+    def cast(self, value):
+        """A set value as a full grid array or a full tube, in the context's dtype."""
+        value = jnp.asarray(value, dtype=self.dtype)
+        if value.ndim == self.grid.ndim + 1:
+            return jnp.broadcast_to(value, (len(self.times), *self.grid.shape))
+        return jnp.broadcast_to(value, self.grid.shape)
+
+    def bind(self, axes: Sequence, times) -> HJContext:
+        """A view of this context whose coordinates are the given (traced) arrays."""
+        view = copy.copy(self)
+        view._axes, view._times = tuple(axes), times
+        return view
+
+
+def realize(ctx: HJContext, program_fn: Callable[[HJContext], dict]) -> dict[str, HJResult]:
+    """Run program_fn(ctx) -> {name: set value} under one jax.jit; results on the host.
+
+    The coordinates enter as arguments (not constants) so that XLA does not
+    try to fold the whole program at compile time. The compiled function is
+    kept on the context: realizing the same program again does not retrace.
+    """
+    compiled = ctx._compiled.get(program_fn)
+    if compiled is None:
+        def run(axes, times):
+            view = ctx.bind(axes, times)
+            return {name: view.cast(v) for name, v in program_fn(view).items()}
+
+        compiled = ctx._compiled[program_fn] = jax.jit(run)
+    axes = tuple(jnp.asarray(a) for a in ctx.grid.axes)
+    outputs = jax.device_get(compiled(axes, jnp.asarray(ctx.times)))
+    results = {}
+    for name, v in outputs.items():
+        v = np.asarray(v)
+        tube = v if v.ndim == ctx.grid.ndim + 1 else None
+        results[name] = HJResult(ctx.grid, ctx.times, v[0] if tube is not None else v, tube)
+    return results

@@ -1,0 +1,94 @@
+"""The grid over the state box, and ghost cells for the spatial schemes.
+
+Non-periodic axes include both box ends (hi - lo spans n - 1 cells); periodic
+axes leave out the upper end, which is the lower end again.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import jax.numpy as jnp
+import numpy as np
+from jax import lax
+
+
+@dataclass(frozen=True)
+class Grid:
+    names: tuple[str, ...]
+    lo: tuple[float, ...]
+    hi: tuple[float, ...]
+    shape: tuple[int, ...]
+    periodic: tuple[bool, ...]
+    axes: tuple[np.ndarray, ...]
+    spacing: tuple[float, ...]
+
+    @classmethod
+    def over_box(cls, names: Sequence[str], lo: Sequence[float], hi: Sequence[float],
+                 shape: Sequence[int], periodic: Sequence[bool], dtype: str) -> Grid:
+        if not len(names) == len(lo) == len(hi) == len(shape) == len(periodic):
+            raise ValueError(f"grid has {len(shape)} axes for {len(names)} states")
+        axes, spacing = [], []
+        for a, b, n, wrap in zip(lo, hi, shape, periodic, strict=True):
+            if n < 3 or not b > a:
+                raise ValueError(f"grid axis needs >= 3 points and lo < hi, got {n} on [{a}, {b}]")
+            step = (b - a) / (n if wrap else n - 1)
+            axes.append((a + step * np.arange(n)).astype(dtype))
+            spacing.append(float(step))
+        return cls(tuple(names), tuple(map(float, lo)), tuple(map(float, hi)),
+                   tuple(map(int, shape)), tuple(map(bool, periodic)), tuple(axes), tuple(spacing))
+
+    @property
+    def ndim(self) -> int:
+        return len(self.shape)
+
+    def mesh(self, axes: Sequence | None = None) -> list:
+        """One coordinate array per state, shaped to broadcast against the grid."""
+        axes = self.axes if axes is None else axes
+        return [jnp.reshape(a, self._line_shape(i)) if not isinstance(a, np.ndarray)
+                else np.reshape(a, self._line_shape(i)) for i, a in enumerate(axes)]
+
+    def _line_shape(self, axis: int) -> tuple[int, ...]:
+        return tuple(n if i == axis else 1 for i, n in enumerate(self.shape))
+
+    def boundary_mask(self) -> np.ndarray:
+        """True on grid points that lie on a face of the box (periodic axes have none)."""
+        mask = np.zeros(self.shape, dtype=bool)
+        for i, wrap in enumerate(self.periodic):
+            if not wrap:
+                index = [slice(None)] * self.ndim
+                for end in (0, -1):
+                    index[i] = end
+                    mask[tuple(index)] = True
+        return mask
+
+    def pad(self, values, axis: int, width: int):
+        """`values` with `width` ghost cells on both sides of grid axis `axis`.
+
+        Periodic axes wrap. Other axes extrapolate linearly, floored by the
+        distance outside the box (k cells out: k * spacing): the box is a
+        constraint of every solve, so a state outside it is never inside a set,
+        and a trajectory forced across the face gains value there.
+        """
+        n = self.shape[axis]
+        ax = values.ndim - self.ndim + axis
+        if self.periodic[axis]:
+            head = lax.slice_in_dim(values, n - width, n, axis=ax)
+            tail = lax.slice_in_dim(values, 0, width, axis=ax)
+            return jnp.concatenate([head, values, tail], axis=ax)
+        first = lax.slice_in_dim(values, 0, 1, axis=ax)
+        second = lax.slice_in_dim(values, 1, 2, axis=ax)
+        last = lax.slice_in_dim(values, n - 1, n, axis=ax)
+        before = lax.slice_in_dim(values, n - 2, n - 1, axis=ax)
+        steps = _ramp(width, ax, values.ndim, values.dtype)
+        outside = steps * self.spacing[axis]
+        head = jnp.maximum(first + steps * (first - second), outside)
+        tail = jnp.maximum(last + steps * (last - before), outside)
+        return jnp.concatenate([jnp.flip(head, axis=ax), values, tail], axis=ax)
+
+
+def _ramp(width: int, axis: int, ndim: int, dtype) -> np.ndarray:
+    shape = [1] * ndim
+    shape[axis] = width
+    return np.arange(1, width + 1, dtype=dtype).reshape(shape)

@@ -1,0 +1,50 @@
+"""TVD Runge-Kutta steps (Shu and Osher, 1988) and the CFL-stable step count.
+
+The step is fixed before tracing: the Lax-Friedrichs bounds do not depend on
+V, so the stable step is known up front and every interval between two time
+samples takes the same number of equal steps (static shapes, no step-size
+reduction inside the loop).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+
+INTEGRATORS = ("rk1", "rk2", "rk3")
+
+Rhs = Callable[[object], object]
+
+
+def tvd_rk(order: str) -> Callable[[object, Rhs, float], object]:
+    """A step V -> V + dt dV/dtau of the given order, rhs(V) = dV/dtau."""
+    if order not in INTEGRATORS:
+        raise ValueError(f"unknown integrator {order!r}; expected one of {', '.join(INTEGRATORS)}")
+    return {"rk1": _rk1, "rk2": _rk2, "rk3": _rk3}[order]
+
+
+def _rk1(v, rhs: Rhs, dt: float):
+    return v + dt * rhs(v)
+
+
+def _rk2(v, rhs: Rhs, dt: float):
+    v1 = v + dt * rhs(v)
+    return 0.5 * v + 0.5 * (v1 + dt * rhs(v1))
+
+
+def _rk3(v, rhs: Rhs, dt: float):
+    v1 = v + dt * rhs(v)
+    v2 = 0.75 * v + 0.25 * (v1 + dt * rhs(v1))
+    return (1.0 / 3.0) * v + (2.0 / 3.0) * (v2 + dt * rhs(v2))
+
+
+def cfl_substeps(interval: float, cfl_rate: float, cfl: float) -> tuple[int, float]:
+    """(steps, dt) covering `interval` with dt <= cfl / cfl_rate."""
+    if not 0.0 < cfl <= 1.0:
+        raise ValueError(f"cfl must be in (0, 1], got {cfl}")
+    if interval <= 0.0:
+        raise ValueError(f"time samples must be increasing, got an interval of {interval}")
+    if cfl_rate <= 0.0:
+        return 1, interval  # nothing moves: one step is exact
+    steps = max(1, math.ceil(interval * cfl_rate / cfl - 1e-9))
+    return steps, interval / steps

@@ -1,0 +1,102 @@
+"""The host-side result of a realized set: values on the grid, queries, saving."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from itertools import product
+
+import numpy as np
+
+from .grid import Grid
+
+
+@dataclass(frozen=True)
+class HJResult:
+    """A set's implicit function V (inside is V <= 0) at t = 0, and its tube if time-varying."""
+
+    grid: Grid
+    times: np.ndarray
+    values: np.ndarray
+    tube: np.ndarray | None
+
+    def at(self, t: float = 0.0) -> np.ndarray:
+        """V over the grid at time t (linear in time between samples)."""
+        if self.tube is None:
+            return self.values
+        horizon = float(self.times[-1])
+        if not -1e-9 <= t <= horizon + 1e-9:
+            raise ValueError(f"time {t} is outside the horizon [0, {horizon}]")
+        position = np.clip(t / horizon * (len(self.times) - 1), 0, len(self.times) - 1)
+        k = min(int(np.floor(position)), len(self.times) - 2)
+        w = position - k
+        return ((1 - w) * self.tube[k] + w * self.tube[k + 1]).astype(self.values.dtype)
+
+    def value_at(self, state: Mapping[str, float] | Sequence[float], t: float = 0.0) -> float:
+        """V at one state by multilinear interpolation; +inf outside the state box."""
+        point = self._point(state)
+        corners = []
+        for i, z in enumerate(point):
+            located = self._locate(i, z)
+            if located is None:
+                return float("inf")
+            corners.append(located)
+        grid_values = self.at(t)
+        total = 0.0
+        for choice in product((0, 1), repeat=len(corners)):
+            weight, index = 1.0, []
+            for (i0, i1, frac), c in zip(corners, choice, strict=True):
+                weight *= frac if c else 1.0 - frac
+                index.append(i1 if c else i0)
+            if weight:
+                total += weight * float(grid_values[tuple(index)])
+        return total
+
+    def contains(self, state: Mapping[str, float] | Sequence[float], t: float = 0.0) -> bool:
+        return self.value_at(state, t) <= 0.0
+
+    def fraction(self, t: float = 0.0) -> float:
+        """Share of grid points inside the set at time t."""
+        return float(np.mean(self.at(t) <= 0.0))
+
+    def touches_boundary(self, t: float = 0.0) -> bool:
+        """True when the set reaches a face of the grid (values there are extrapolated)."""
+        return bool(np.any(self.at(t)[self.grid.boundary_mask()] <= 0.0))
+
+    def save(self, path) -> None:
+        arrays = {f"axis_{name}": axis for name, axis in zip(self.grid.names, self.grid.axes,
+                                                             strict=True)}
+        arrays["value"] = self.values
+        arrays["times"] = self.times
+        if self.tube is not None:
+            arrays["tube"] = self.tube
+        np.savez(path, **arrays)
+
+    def _point(self, state) -> list[float]:
+        names = self.grid.names
+        if isinstance(state, Mapping):
+            unknown = sorted(set(state) - set(names))
+            missing = [n for n in names if n not in state]
+            if unknown or missing:
+                raise ValueError(f"state needs exactly {', '.join(names)}; "
+                                 f"missing {missing}, unknown {unknown}")
+            return [float(state[n]) for n in names]
+        point = [float(z) for z in state]
+        if len(point) != len(names):
+            raise ValueError(f"state needs {len(names)} values ({', '.join(names)}), "
+                             f"got {len(point)}")
+        return point
+
+    def _locate(self, axis: int, z: float):
+        """(i0, i1, fraction) of z between grid indices, or None outside a non-periodic box."""
+        g = self.grid
+        n, h = g.shape[axis], g.spacing[axis]
+        position = (z - g.lo[axis]) / h
+        if g.periodic[axis]:
+            position = position % n
+            i0 = int(np.floor(position)) % n
+            return i0, (i0 + 1) % n, position - np.floor(position)
+        if position < -1e-6 or position > n - 1 + 1e-6:
+            return None
+        i0 = min(max(int(np.floor(position)), 0), n - 2)
+        return i0, i0 + 1, min(max(position - i0, 0.0), 1.0)

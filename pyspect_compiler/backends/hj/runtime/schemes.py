@@ -1,0 +1,93 @@
+"""One-sided spatial derivatives: first-order upwind, ENO2, WENO3, WENO5.
+
+Every scheme takes the first differences D of a padded line (D[j] is the slope
+between padded points j and j+1) and returns the left (backward-biased) and
+right (forward-biased) derivatives at the n grid points. Formulas: Osher and
+Fedkiw, "Level Set Methods and Dynamic Implicit Surfaces", ch. 3; Jiang and
+Peng, SIAM J. Sci. Comput. 21 (2000).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+import jax.numpy as jnp
+from jax import lax
+
+# Ghost cells each scheme reads on either side of the grid.
+GHOSTS = {"first": 1, "eno2": 2, "weno3": 2, "weno5": 3}
+
+# Relative WENO epsilon: scaled by the local smoothness so that it means the
+# same on every grid and for any unit of V (Osher-Fedkiw 3.4 suggest scaling).
+_EPS = 1e-6
+_TINY = 1e-30
+
+
+def one_sided(scheme: str, padded, spacing: float, axis: int, n: int):
+    """(left, right) derivatives along `axis` of a line padded by GHOSTS[scheme]."""
+    width = GHOSTS[scheme]
+    diffs = jnp.diff(padded, axis=axis) * (1.0 / spacing)
+
+    def shifted(k: int):
+        # D_{i+k} for all grid points i: the slope from point i+k to i+k+1.
+        return lax.slice_in_dim(diffs, width + k, width + k + n, axis=axis)
+
+    return _SCHEMES[scheme](shifted)
+
+
+def _first(d: Callable):
+    return d(-1), d(0)
+
+
+def _eno2(d: Callable):
+    back, here, ahead = d(-2), d(-1), d(0)
+    curve_left, curve_mid, curve_right = here - back, ahead - here, d(1) - ahead
+    left = here + 0.5 * _smaller(curve_left, curve_mid)
+    right = ahead - 0.5 * _smaller(curve_mid, curve_right)
+    return left, right
+
+
+def _smaller(a, b):
+    return jnp.where(jnp.abs(a) <= jnp.abs(b), a, b)
+
+
+def _weno3(d: Callable):
+    m2, m1, p0, p1 = d(-2), d(-1), d(0), d(1)
+    return _weno3_side(m2, m1, p0), _weno3_side(p1, p0, m1)
+
+
+def _weno3_side(v1, v2, v3):
+    q0 = 1.5 * v2 - 0.5 * v1
+    q1 = 0.5 * (v2 + v3)
+    b0, b1 = (v2 - v1) ** 2, (v3 - v2) ** 2
+    scale = 1.0 / (b0 + b1 + _TINY)
+    s0, s1 = (b0 * scale + _EPS) ** 2, (b1 * scale + _EPS) ** 2
+    # weights gamma_k / s_k normalised, written with one division
+    w0 = s1 / (s1 + 2.0 * s0)
+    return q1 + w0 * (q0 - q1)
+
+
+def _weno5(d: Callable):
+    m3, m2, m1, p0, p1, p2 = d(-3), d(-2), d(-1), d(0), d(1), d(2)
+    return _weno5_side(m3, m2, m1, p0, p1), _weno5_side(p2, p1, p0, m1, m2)
+
+
+def _weno5_side(v1, v2, v3, v4, v5):
+    q0 = v1 / 3.0 - 7.0 / 6.0 * v2 + 11.0 / 6.0 * v3
+    q1 = -v2 / 6.0 + 5.0 / 6.0 * v3 + v4 / 3.0
+    q2 = v3 / 3.0 + 5.0 / 6.0 * v4 - v5 / 6.0
+    b0 = 13.0 / 12.0 * (v1 - 2 * v2 + v3) ** 2 + 0.25 * (v1 - 4 * v2 + 3 * v3) ** 2
+    b1 = 13.0 / 12.0 * (v2 - 2 * v3 + v4) ** 2 + 0.25 * (v2 - v4) ** 2
+    b2 = 13.0 / 12.0 * (v3 - 2 * v4 + v5) ** 2 + 0.25 * (3 * v3 - 4 * v4 + v5) ** 2
+    # Normalise the indicators by their sum first, so that the one-division
+    # form of the weights below cannot overflow float32 on steep fronts.
+    scale = 1.0 / (b0 + b1 + b2 + _TINY)
+    s0 = (b0 * scale + _EPS) ** 2
+    s1 = (b1 * scale + _EPS) ** 2
+    s2 = (b2 * scale + _EPS) ** 2
+    a0, a1, a2 = 0.1 * s1 * s2, 0.6 * s0 * s2, 0.3 * s0 * s1
+    inv = 1.0 / (a0 + a1 + a2)
+    return (a0 * q0 + a1 * q1 + a2 * q2) * inv
+
+
+_SCHEMES = {"first": _first, "eno2": _eno2, "weno3": _weno3, "weno5": _weno5}

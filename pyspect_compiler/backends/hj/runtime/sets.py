@@ -1,0 +1,72 @@
+"""Implicit functions of sets on the grid: negative inside, zero on the boundary.
+
+A static set is one grid array; a set that depends on t is a tube of shape
+(time_samples, *grid). Operations broadcast a static set against a tube.
+The universe is the state box: on the grid it is everywhere inside, so it is
+a negative constant (the box itself is enforced by every solve, see grid.pad).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from functools import reduce
+
+import jax.numpy as jnp
+import numpy as np
+
+
+def box(ctx, bounds: Mapping[str, tuple[float, float]]):
+    """{z : lo_v <= z_v <= hi_v for each named state v}; states not named are unbounded."""
+    grid, zs = ctx.grid, ctx.mesh()
+    value = None
+    for name, (lo, hi) in bounds.items():
+        i = ctx.state_index(name)
+        centre, half = (lo + hi) / 2.0, (hi - lo) / 2.0
+        offset = zs[i] - centre
+        if grid.periodic[i]:
+            period = grid.hi[i] - grid.lo[i]
+            offset = jnp.mod(offset + period / 2.0, period) - period / 2.0
+        # signed distance to the interval (exact inside the box, L-inf outside)
+        side = jnp.abs(offset) - half
+        value = side if value is None else jnp.maximum(value, side)
+    return universe(ctx) if value is None else ctx.cast(value)
+
+
+def halfspace(ctx, coeffs: Mapping[str, float], bound: float):
+    """{z : sum_v coeffs[v] z_v <= bound}; a key "t" makes it a tube over ctx.times."""
+    zs = ctx.mesh()
+    spatial = {v: float(c) for v, c in coeffs.items() if v != "t" and c != 0.0}
+    rate = float(coeffs.get("t", 0.0))
+    norm = float(np.sqrt(sum(c * c for c in spatial.values()))) or abs(rate) or 1.0
+    # divided by |coeffs| so that the value is the signed distance to the plane
+    value = -bound / norm
+    for name, c in spatial.items():
+        value = value + (c / norm) * zs[ctx.state_index(name)]
+    if rate != 0.0:
+        times = jnp.reshape(ctx.times_array(), (-1,) + (1,) * ctx.grid.ndim)
+        value = value + (rate / norm) * times
+    return ctx.cast(value)
+
+
+def universe(ctx):
+    return ctx.cast(jnp.full(ctx.grid.shape, -ctx.far))
+
+
+def empty(ctx):
+    return ctx.cast(jnp.full(ctx.grid.shape, ctx.far))
+
+
+def complement(ctx, a):
+    return -ctx.cast(a)
+
+
+def intersect(ctx, *sets):
+    if not sets:
+        return universe(ctx)
+    return reduce(jnp.maximum, [ctx.cast(s) for s in sets])
+
+
+def union(ctx, *sets):
+    if not sets:
+        return empty(ctx)
+    return reduce(jnp.minimum, [ctx.cast(s) for s in sets])

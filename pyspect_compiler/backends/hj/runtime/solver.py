@@ -1,0 +1,82 @@
+"""The reach and rci time loops, backward from the horizon, inside XLA.
+
+Time runs backward from T to 0 over the context's time samples; between two
+samples a fixed number of CFL-stable TVD-RK steps (context.substeps) advance
+V in time-to-go. After every step the constraint and target are imposed at
+the step's own time, linearly interpolated between the samples of a tube.
+The result is always a tube (one array per time sample, increasing time).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+
+import jax.numpy as jnp
+from jax import lax
+
+from .integrators import tvd_rk
+from .schemes import GHOSTS, one_sided
+
+
+def is_tube(ctx, value) -> bool:
+    return jnp.ndim(value) == ctx.grid.ndim + 1
+
+
+def reach(ctx, target, constraint):
+    """Sat_t(constraint U target): min with the target after every step (the reach tube)."""
+    target, constraint = ctx.cast(target), ctx.cast(constraint)
+    final = target[-1] if is_tube(ctx, target) else target
+
+    def impose(v, c, g):
+        return jnp.minimum(jnp.maximum(v, c), g)
+
+    return _backward(ctx, final, impose, [constraint, target])
+
+
+def rci(ctx, constraint):
+    """Sat_t(G constraint): the viability tube, max with the constraint after every step."""
+    constraint = ctx.cast(constraint)
+    final = constraint[-1] if is_tube(ctx, constraint) else constraint
+    return _backward(ctx, final, jnp.maximum, [constraint])
+
+
+def spatial_rhs(ctx) -> Callable:
+    """dV/dtau = H(z, p_mean) + sum_i alpha_i (p_i^+ - p_i^-) / 2  (Lax-Friedrichs)."""
+    grid, ham, scheme = ctx.grid, ctx.hamiltonian, ctx.accuracy
+    width = GHOSTS[scheme]
+
+    def rhs(v):
+        means, dissipation = [], 0.0
+        for axis in range(grid.ndim):
+            padded = grid.pad(v, axis, width)
+            left, right = one_sided(scheme, padded, grid.spacing[axis], axis, grid.shape[axis])
+            means.append(0.5 * (left + right))
+            alpha = ham.alphas[axis]
+            if not (isinstance(alpha, float) and alpha == 0.0):
+                dissipation = dissipation + (0.5 * alpha) * (right - left)
+        return ham.evaluate(means) + dissipation
+
+    return rhs
+
+
+def _backward(ctx, final, impose: Callable, inputs: Sequence):
+    """Run V from `final` at T back to 0; impose(V, *inputs at the step's time) after each step."""
+    step, rhs = tvd_rk(ctx.integrator), spatial_rhs(ctx)
+    steps, dt = ctx.substeps, ctx.dt
+    tubes = [i for i, a in enumerate(inputs) if is_tube(ctx, a)]
+    pairs = tuple((inputs[i][:-1], inputs[i][1:]) for i in tubes)
+
+    def interval(v, pair):
+        def substep(k, v):
+            v = step(v, rhs, dt)
+            weight = (k + 1).astype(v.dtype) / steps  # 1 at the earlier sample
+            now = list(inputs)
+            for i, (earlier, later) in zip(tubes, pair, strict=True):
+                now[i] = later + weight * (earlier - later)
+            return impose(v, *now)
+
+        v = lax.fori_loop(0, steps, substep, v)
+        return v, v
+
+    _, earlier_values = lax.scan(interval, final, pairs, length=len(ctx.times) - 1, reverse=True)
+    return jnp.concatenate([earlier_values, final[None]], axis=0)
