@@ -1,0 +1,118 @@
+"""AST -> spec text. Parentheses appear exactly where precedence needs them, so that
+parse(format_spec_file(f)) == f for every resolved file (a tested property)."""
+
+from __future__ import annotations
+
+import json
+import re
+
+from . import ast as A
+
+# Binding strength, loosest first; matches the ladder in grammars/spec.lark.
+IMPLIES, OR, AND, UNTIL, UNARY, COMPARE, SUM, PRODUCT, NEG, POWER, ATOM = range(1, 12)
+
+BINARY_LEVEL = {"implies": IMPLIES, "iff": IMPLIES, "or": OR, "and": AND,
+                "U": UNTIL, "R": UNTIL, "W": UNTIL}
+RIGHT_ASSOC = {"implies", "iff", "U", "R", "W"}
+BINARY_TEXT = {"implies": "->", "iff": "<->", "or": "|", "and": "&", "U": "U", "R": "R", "W": "W"}
+UNARY_TEXT = {"not": "!", "G": "G ", "F": "F ", "X": "X "}
+ARITH_LEVEL = {"+": SUM, "-": SUM, "*": PRODUCT, "/": PRODUCT}
+IDENTIFIER = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
+
+
+def wrap(text: str, level: int, minimum: int) -> str:
+    return f"({text})" if level < minimum else text
+
+
+def format_expr(e: A.Expr, minimum: int = 0) -> str:
+    if isinstance(e, A.Num):
+        if str(e.value).startswith("-"):  # printed as a negation, which resolution folds back
+            return wrap("-" + format_number(-e.value), NEG, minimum)
+        return format_number(e.value)
+    if isinstance(e, A.Name):
+        return e.id
+    if isinstance(e, A.Var):
+        return e.name
+    if isinstance(e, A.Neg):
+        return wrap("-" + format_expr(e.operand, NEG), NEG, minimum)
+    if isinstance(e, A.Call):
+        return f"{e.func}({', '.join(format_expr(a) for a in e.args)})"
+    if e.op == "^":
+        return wrap(f"{format_expr(e.left, ATOM)} ^ {format_expr(e.right, NEG)}", POWER, minimum)
+    level = ARITH_LEVEL[e.op]
+    text = f"{format_expr(e.left, level)} {e.op} {format_expr(e.right, level + 1)}"
+    return wrap(text, level, minimum)
+
+
+def format_number(value: float) -> str:
+    """Whole numbers without '.0'; everything else as repr, which round-trips exactly."""
+    if value.is_integer() and abs(value) < 1e15:
+        return str(int(value))
+    return repr(value)
+
+
+def format_formula(f: A.Formula, minimum: int = 0) -> str:
+    """Spec text of a formula (or predicate)."""
+    if isinstance(f, A.TrueF):
+        return "true"
+    if isinstance(f, A.FalseF):
+        return "false"
+    if isinstance(f, A.PropRef):
+        return f.name
+    if isinstance(f, A.SetLiteral):
+        return "{" + format_formula(f.body) + "}"
+    if isinstance(f, A.InInterval):
+        text = (f"{format_expr(f.expr, SUM)} in "
+                f"[{format_expr(f.lo, SUM)}, {format_expr(f.hi, SUM)}]")
+        return wrap(text, COMPARE, minimum)
+    if isinstance(f, A.Compare):
+        parts = [format_expr(f.terms[0], SUM)]
+        for op, term in zip(f.ops, f.terms[1:], strict=True):
+            parts += [op, format_expr(term, SUM)]
+        return wrap(" ".join(parts), COMPARE, minimum)
+    if isinstance(f, A.Unary):
+        return wrap(UNARY_TEXT[f.op] + format_formula(f.arg, UNARY), UNARY, minimum)
+    level = BINARY_LEVEL[f.op]
+    left_min, right_min = (level + 1, level) if f.op in RIGHT_ASSOC else (level, level + 1)
+    text = (f"{format_formula(f.left, left_min)} {BINARY_TEXT[f.op]} "
+            f"{format_formula(f.right, right_min)}")
+    return wrap(text, level, minimum)
+
+
+def format_value(value: A.OptionValue) -> str:
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, tuple):
+        return "[" + ", ".join(format_value(v) for v in value) + "]"
+    if isinstance(value, str):
+        bare = IDENTIFIER.match(value) and value not in ("true", "false")
+        return value if bare else json.dumps(value, ensure_ascii=False)
+    return repr(value)
+
+
+def format_system(system: A.System) -> list[str]:
+    lines = [f"system {system.name} {{"]
+    for var in system.states + system.inputs + system.disturbances:
+        periodic = " periodic" if var.periodic else ""
+        lines.append(f"  {var.role} {var.name} in [{format_expr(A.Num(var.lo))}, "
+                     f"{format_expr(A.Num(var.hi))}]{periodic};")
+    for eq in system.equations:
+        lines.append(f"  {eq.state}{eq.kind} = {format_expr(eq.rhs)};")
+    lines.append("}")
+    return lines
+
+
+def format_spec_file(spec_file: A.SpecFile) -> str:
+    """The whole file as spec text, one declaration per line."""
+    lines = [f"logic {spec_file.logic};"] if spec_file.logic else []
+    lines += [f"const {c.name} = {format_expr(c.expr)};" for c in spec_file.consts]
+    if spec_file.system is not None:
+        lines += format_system(spec_file.system)
+    lines += [f"prop {p.name} = {format_formula(p.body)};" for p in spec_file.props]
+    lines += [f"spec {s.name} = {format_formula(s.body)};" for s in spec_file.specs]
+    if spec_file.horizon is not None:
+        lines.append(f"horizon {spec_file.horizon!r};")
+    for block in spec_file.backends:
+        options = " ".join(f"{o.key} = {format_value(o.value)};" for o in block.options)
+        lines.append(f"backend {block.name} {{ {options} }}")
+    return "\n".join(lines) + "\n"
