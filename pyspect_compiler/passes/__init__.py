@@ -1,0 +1,45 @@
+"""The pass pipeline: named passes, composed by a pipeline string.
+
+    nnf,desugar,simplify,lower-ltl-ct,lower-predicates,cse,dce   (default for ltl_ct)
+
+`lower-ltl-ct` and `lower-ltl` lower only the specs of their logic;
+`lower-logic` lowers each spec by its own. `run_pipeline(..., verify_each=True)`
+runs the IR verifier after every pass (the tests always do).
+"""
+
+from __future__ import annotations
+
+from ..diagnostics import CompileError
+from ..ir.core import Program
+from ..ir.verifier import verify
+from . import cse, dce, desugar, lower_logic, lower_predicates, nnf, simplify  # noqa: F401
+from .base import REGISTRY, Pass, register
+
+DEFAULT_PIPELINE = "nnf,desugar,simplify,lower-logic,lower-predicates,cse,dce"
+
+
+def default_pipeline(logic: str) -> str:
+    """The default pipeline, spelled with the lowering of `logic`."""
+    lowering = {"ltl_ct": "lower-ltl-ct", "ltl": "lower-ltl"}[logic]
+    return DEFAULT_PIPELINE.replace("lower-logic", lowering)
+
+
+def parse_pipeline(text: str) -> list[tuple[str, Pass]]:
+    names = [n.strip() for n in text.split(",") if n.strip()]
+    unknown = [n for n in names if n not in REGISTRY]
+    if unknown:
+        raise CompileError(f"unknown pass `{unknown[0]}`",
+                           hint="passes: " + ", ".join(REGISTRY))
+    return [(n, REGISTRY[n]) for n in names]
+
+
+def run_pipeline(program: Program, pipeline: str = DEFAULT_PIPELINE,
+                 verify_each: bool = False) -> Program:
+    for name, fn in parse_pipeline(pipeline):
+        program = fn(program)
+        if verify_each:
+            verify(program, after=name)
+    return program
+
+
+__all__ = ["DEFAULT_PIPELINE", "default_pipeline", "REGISTRY", "parse_pipeline", "register", "run_pipeline"]

@@ -1,0 +1,139 @@
+"""Affine predicates: the state sets that `prop` denotes before predicate lowering.
+
+A predicate of the spec language is normalised here into linear forms over
+state names and `t`: `x in [a, b]` becomes an `Interval`, a (chained)
+comparison a `Chain`. Anything not affine (a product of variables, `sin x`,
+an input) is a CompileError at the offending expression.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from ..diagnostics import CompileError
+from ..frontend import ast
+
+Coeffs = tuple[tuple[str, float], ...]
+
+
+@dataclass(frozen=True)
+class Affine:
+    """sum(c * v for v, c in coeffs) + const; coefficients are never zero."""
+
+    coeffs: Coeffs = ()
+    const: float = 0.0
+
+    def scaled(self, k: float) -> Affine:
+        if k == 0:
+            return Affine((), 0.0)
+        return Affine(tuple((v, c * k) for v, c in self.coeffs), self.const * k)
+
+    def plus(self, other: Affine) -> Affine:
+        merged = dict(self.coeffs)
+        for v, c in other.coeffs:
+            merged[v] = merged.get(v, 0.0) + c
+        return Affine(tuple((v, c) for v, c in merged.items() if c != 0), self.const + other.const)
+
+    def names(self) -> tuple[str, ...]:
+        return tuple(v for v, _ in self.coeffs)
+
+
+@dataclass(frozen=True)
+class Interval:
+    """`expr in [lo, hi]`."""
+
+    expr: Affine
+    lo: float
+    hi: float
+
+
+@dataclass(frozen=True)
+class Chain:
+    """`terms[0] ops[0] terms[1] ...` with ops from < <= > >= (closed sets: < is <=)."""
+
+    terms: tuple[Affine, ...]
+    ops: tuple[str, ...]
+
+
+Predicate = Interval | Chain
+
+
+def predicate_names(pred: Predicate) -> set[str]:
+    exprs = (pred.expr,) if isinstance(pred, Interval) else pred.terms
+    return {v for e in exprs for v in e.names()}
+
+
+def affine_of(expr: ast.Expr) -> Affine:
+    """The affine form of a resolved arithmetic expression over states and `t`."""
+    if isinstance(expr, ast.Num):
+        return Affine((), float(expr.value))
+    if isinstance(expr, ast.Var):
+        if expr.role not in ("state", "time"):
+            raise CompileError(f"a predicate cannot mention the {expr.role} `{expr.name}`",
+                               expr.span, hint="predicates are sets of states, possibly over time t")
+        return Affine(((expr.name, 1.0),), 0.0)
+    if isinstance(expr, ast.Neg):
+        return affine_of(expr.operand).scaled(-1.0)
+    if isinstance(expr, ast.BinOp):
+        return _binop(expr)
+    raise CompileError("this predicate is not affine in the states and t", expr.span,
+                       hint="write predicates as boxes or linear (in)equalities")
+
+
+def _binop(expr: ast.BinOp) -> Affine:
+    left, right = affine_of(expr.left), affine_of(expr.right)
+    if expr.op == "+":
+        return left.plus(right)
+    if expr.op == "-":
+        return left.plus(right.scaled(-1.0))
+    if expr.op == "*" and (not left.coeffs or not right.coeffs):
+        return right.scaled(left.const) if not left.coeffs else left.scaled(right.const)
+    if expr.op == "/" and not right.coeffs and right.const != 0:
+        return left.scaled(1.0 / right.const)
+    raise CompileError(f"this predicate is not affine in the states and t (`{expr.op}`)",
+                       expr.span, hint="write predicates as boxes or linear (in)equalities")
+
+
+def constant_of(expr: ast.Expr) -> float:
+    form = affine_of(expr)
+    if form.coeffs:
+        raise CompileError("an interval bound must be a constant", expr.span,
+                           hint="move the variables to the left of `in`")
+    return form.const
+
+
+def ordered(form: Affine, order: dict[str, int]) -> Affine:
+    """The same form with coefficients in declaration order (t last), so equal forms are equal."""
+    coeffs = sorted(form.coeffs, key=lambda vc: (order.get(vc[0], len(order)), vc[0]))
+    return Affine(tuple(coeffs), form.const)
+
+
+def format_number(x: float) -> str:
+    """Integers without a trailing .0; otherwise the shortest repr that round-trips."""
+    x = float(x)
+    if x.is_integer() and abs(x) < 1e15:
+        return str(int(x))
+    return repr(x)
+
+
+def format_affine(form: Affine) -> str:
+    parts: list[str] = []
+    for v, c in form.coeffs:
+        mag = abs(c)
+        term = v if mag == 1 else f"{format_number(mag)}*{v}"
+        parts.append(("- " if c < 0 else "+ ") + term if parts else ("-" if c < 0 else "") + term)
+    if form.const != 0 or not parts:
+        c = form.const
+        text = format_number(abs(c))
+        parts.append(("- " if c < 0 else "+ ") + text if parts else format_number(c))
+    return " ".join(parts)
+
+
+def format_predicate(pred: Predicate) -> str:
+    if isinstance(pred, Interval):
+        return (f"{format_affine(pred.expr)} in "
+                f"[{format_number(pred.lo)}, {format_number(pred.hi)}]")
+    out = [format_affine(pred.terms[0])]
+    for op, term in zip(pred.ops, pred.terms[1:], strict=True):
+        out += [op, format_affine(term)]
+    return " ".join(out)

@@ -1,0 +1,112 @@
+"""From a resolved AST to the logic-level program (the `parsed` stage).
+
+Formulas map one node to one instruction (`tl.*`, `prop`, `true`, `false`),
+each carrying the span of its AST node. A proposition is built once, where it
+is first used, and named after itself (`%p`); later uses, also from later
+specs, read the same value. Traversal is iterative: specs with thousands of
+nested operators do not hit Python's recursion limit.
+"""
+
+from __future__ import annotations
+
+from ..diagnostics import CompileError
+from ..frontend import ast
+from .affine import Chain, Interval, affine_of, constant_of, ordered
+from .builder import Builder
+from .core import Program, Value
+
+UNARY = {"not": "tl.not", "G": "tl.always", "F": "tl.eventually", "X": "tl.next"}
+BINARY = {"and": "tl.and", "or": "tl.or", "implies": "tl.implies", "iff": "tl.iff",
+          "U": "tl.until", "R": "tl.release", "W": "tl.weak_until"}
+LOGICS = ("ltl", "ltl_ct")
+
+
+def build_program(spec_file: ast.SpecFile, backend: str, logic: str,
+                  only: str | None = None) -> Program:
+    """The parsed-stage program of `spec_file` (or of its spec `only`)."""
+    specs = spec_file.specs if only is None else (_find_spec(spec_file, only),)
+    b = Builder()
+    lowering = _FormulaBuilder(spec_file, b)
+    for spec in specs:
+        b.begin_block(spec.name, logic, backend, spec.span)
+        b.end_block(lowering.formula(spec.body))
+    return b.program()
+
+
+def _find_spec(spec_file: ast.SpecFile, name: str) -> ast.SpecDecl:
+    for s in spec_file.specs:
+        if s.name == name:
+            return s
+    known = ", ".join(s.name for s in spec_file.specs) or "none"
+    raise CompileError(f"no spec named `{name}`", spec_file.span, hint=f"specs: {known}")
+
+
+class _FormulaBuilder:
+    def __init__(self, spec_file: ast.SpecFile, builder: Builder) -> None:
+        self.b = builder
+        self.props = {p.name: p for p in spec_file.props}
+        states = spec_file.system.states if spec_file.system else ()
+        self.order = {s.name: k for k, s in enumerate(states)}
+        self.order["t"] = len(self.order)
+        self.prop_values: dict[str, Value] = {}
+
+    def formula(self, root: ast.Formula) -> Value:
+        """Post-order over the formula without recursion."""
+        done: dict[int, Value] = {}
+        stack: list[tuple[ast.Formula, bool]] = [(root, False)]
+        while stack:
+            node, ready = stack.pop()
+            if id(node) in done:
+                continue
+            kids = self._children(node)
+            if not ready and kids:
+                stack.append((node, True))
+                stack.extend((k, False) for k in reversed(kids))
+                continue
+            done[id(node)] = self._node(node, [done[id(k)] for k in kids])
+        return done[id(root)]
+
+    def _children(self, node: ast.Formula) -> list[ast.Formula]:
+        if isinstance(node, ast.Unary):
+            return [node.arg]
+        if isinstance(node, ast.Binary):
+            return [node.left, node.right]
+        if isinstance(node, ast.SetLiteral):
+            return [node.body]
+        return []
+
+    def _node(self, node: ast.Formula, kids: list[Value]) -> Value:
+        b, span = self.b, node.span
+        if isinstance(node, ast.Unary):
+            attrs = (("strong", True),) if node.op == "X" else ()
+            return b.emit(UNARY[node.op], tuple(kids), attrs, span)
+        if isinstance(node, ast.Binary):
+            return b.emit(BINARY[node.op], tuple(kids), (), span)
+        if isinstance(node, ast.SetLiteral):
+            return kids[0]
+        if isinstance(node, ast.TrueF):
+            return b.emit("true", span=span)
+        if isinstance(node, ast.FalseF):
+            return b.emit("false", span=span)
+        if isinstance(node, ast.PropRef):
+            return self._prop(node)
+        if isinstance(node, ast.InInterval):
+            pred = Interval(ordered(affine_of(node.expr), self.order),
+                            constant_of(node.lo), constant_of(node.hi))
+            return b.emit("prop", attrs=(("pred", pred),), span=span)
+        if isinstance(node, ast.Compare):
+            terms = tuple(ordered(affine_of(t), self.order) for t in node.terms)
+            return b.emit("prop", attrs=(("pred", Chain(terms, tuple(node.ops))),), span=span)
+        raise CompileError(f"unexpected formula node {type(node).__name__}", node.span)
+
+    def _prop(self, ref: ast.PropRef) -> Value:
+        if ref.name in self.prop_values:
+            return self.prop_values[ref.name]
+        decl = self.props.get(ref.name)
+        if decl is None:
+            raise CompileError(f"unknown proposition `{ref.name}`", ref.span,
+                               hint="declare it with `prop NAME = ...;`")
+        value = self.formula(decl.body)
+        self.b.suggest_name(value, ref.name)
+        self.prop_values[ref.name] = value
+        return value

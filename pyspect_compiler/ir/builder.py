@@ -1,0 +1,124 @@
+"""Building programs: the one way passes and lowering create instructions.
+
+`emit` types each instruction as it is made (under a typing context, IDEAL by
+default) and returns a provisional value; `program()` then names the values:
+a value with a name hint (a prop's name) is `%name` (`%name.1` on a clash),
+every other value is numbered in program order (`%0`, `%1`, ...). So every
+pass produces compact, deterministic names, and the textual IR of a stage
+depends only on the program, not on the passes' internals.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from ..diagnostics import UNKNOWN_SPAN, Span
+from .core import Instr, Program, SpecBlock, Value
+from .ops import OPS
+from .typing import IDEAL, TypingContext, infer
+
+
+def _order(value: Value) -> int:
+    return int(value.name[1:])  # provisional names are "#<index>"
+
+
+class Builder:
+    def __init__(self, ctx: TypingContext = IDEAL, hashcons: bool = False) -> None:
+        self.ctx = ctx
+        self.hashcons = hashcons
+        self._defs: dict[Value, Instr] = {}
+        self._hints: dict[Value, str] = {}
+        self._keys: dict[tuple, Value] = {}
+        self._blocks: list[tuple[str, str, str, list[Instr], Value, Span]] = []
+        self._current: list[Instr] | None = None
+        self._header: tuple[str, str, str, Span] | None = None
+        self.reasons: dict[Value, str] = {}
+
+    # ----------------------------------------------------------- blocks
+
+    def begin_block(self, name: str, logic: str, backend: str, span: Span = UNKNOWN_SPAN) -> None:
+        self._current, self._header = [], (name, logic, backend, span)
+
+    def end_block(self, root: Value) -> None:
+        name, logic, backend, span = self._header
+        self._blocks.append((name, logic, backend, self._current, root, span))
+        self._current = self._header = None
+
+    # ----------------------------------------------------- instructions
+
+    def emit(self, op: str, operands: tuple[Value, ...] = (), attrs: tuple = (),
+             span: Span = UNKNOWN_SPAN, hint: str | None = None) -> Value:
+        operands, attrs = tuple(operands), tuple(attrs)
+        # n-ary ops are commutative: operands in any order are the same set
+        key = (op, tuple(sorted(operands, key=_order)) if OPS[op].nary else operands, attrs)
+        if self.hashcons and key in self._keys:
+            found = self._keys[key]
+            self.suggest_name(found, hint)
+            return found
+        opdef = OPS[op]
+        if not opdef.arity_ok(len(operands)):
+            raise ValueError(f"{op} takes {opdef.operands} operands, got {len(operands)}")
+        ty, why = infer(self.ctx, op, dict(attrs), operands, self._defs.__getitem__)
+        value = Value(f"#{len(self._defs)}", ty)
+        instr = Instr(value, op, operands, attrs, span)
+        self._defs[value] = instr
+        self._current.append(instr)
+        self.reasons[value] = why
+        if self.hashcons:
+            self._keys[key] = value
+        self.suggest_name(value, hint)
+        return value
+
+    def emit_nary(self, op: str, operands: list[Value], span: Span = UNKNOWN_SPAN,
+                  hint: str | None = None) -> Value:
+        """An n-ary op, or its single operand when there is only one."""
+        if len(operands) == 1:
+            self.suggest_name(operands[0], hint)
+            return operands[0]
+        return self.emit(op, tuple(operands), (), span, hint)
+
+    def suggest_name(self, value: Value, hint: str | None) -> None:
+        if hint and not hint[0].isdigit() and value not in self._hints:
+            self._hints[value] = hint
+
+    def defn(self, value: Value) -> Instr:
+        return self._defs[value]
+
+    def attrs_of(self, value: Value) -> dict[str, Any]:
+        return self._defs[value].attr_dict
+
+    # ------------------------------------------------------------ output
+
+    def program(self) -> Program:
+        names = self._final_names()
+        renamed: dict[Value, Value] = {}
+        blocks = []
+        for name, logic, backend, instrs, root, span in self._blocks:
+            out = []
+            for i in instrs:
+                result = Value(names[i.result], i.result.type)
+                renamed[i.result] = result
+                out.append(Instr(result, i.op, tuple(renamed[v] for v in i.operands),
+                                 i.attrs, i.span))
+            blocks.append(SpecBlock(name, logic, backend, tuple(out), renamed[root], span))
+        self.final = renamed
+        return Program(tuple(blocks))
+
+    def _final_names(self) -> dict[Value, str]:
+        names: dict[Value, str] = {}
+        taken: set[str] = set()
+        counter = 0
+        for _, _, _, instrs, _, _ in self._blocks:
+            for i in instrs:
+                hint = self._hints.get(i.result)
+                if hint is None:
+                    names[i.result] = str(counter)
+                    counter += 1
+                    continue
+                name, k = hint, 0
+                while name in taken:
+                    k += 1
+                    name = f"{hint}.{k}"
+                taken.add(name)
+                names[i.result] = name
+        return names

@@ -1,0 +1,109 @@
+"""The approximation type checker (DESIGN.md §5).
+
+`check` re-types a lowered program under a backend's typing context (its
+inherent direction per op, whether the system has a disturbance, whether
+temporal ops are computed as tubes) and decides per spec: the root must be
+exact or under (the set certifies the spec) unless `allow_over`; invalid is
+always rejected. A rejection is a CompileError at the instruction where the
+bad direction arose, with the spec text's caret, and notes listing the chain
+of types from the spec's root down to that instruction.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from ..diagnostics import CompileError
+from .approx import Approx
+from .core import Instr, Program, SpecBlock, Value
+from .printer import format_instr
+from .typing import TypingContext, infer
+
+
+@dataclass(frozen=True)
+class Verdict:
+    spec: str
+    root: Value
+    accepted: bool
+    error: CompileError | None = None  # why it was rejected
+    warning: str = ""  # accepted over a certificate's requirements (allow_over)
+
+    @property
+    def reasons(self) -> tuple[str, ...]:
+        if self.error is None:
+            return (self.warning,) if self.warning else ()
+        return (self.error.message, *self.error.notes)
+
+
+def retype(program: Program, ctx: TypingContext) -> tuple[Program, dict[Value, str]]:
+    """The same program with every type inferred under `ctx`, and each direction's reason."""
+    env: dict[Value, Value] = {}
+    defs: dict[Value, Instr] = {}
+    reasons: dict[Value, str] = {}
+    blocks = []
+    for block in program.blocks:
+        out = []
+        for i in block.instrs:
+            operands = tuple(env[v] for v in i.operands)
+            ty, why = infer(ctx, i.op, i.attr_dict, operands, defs.__getitem__)
+            value = Value(i.result.name, ty)
+            instr = Instr(value, i.op, operands, i.attrs, i.span)
+            env[i.result], defs[value], reasons[value] = value, instr, why
+            out.append(instr)
+        blocks.append(SpecBlock(block.name, block.logic, block.backend, tuple(out),
+                                env[block.root], block.span))
+    return Program(tuple(blocks)), reasons
+
+
+def check(program: Program, ctx: TypingContext,
+          allow_over: bool = False) -> tuple[Program, dict[str, Verdict]]:
+    typed, reasons = retype(program, ctx)
+    verdicts = {b.name: _verdict(typed, b, reasons, ctx, allow_over) for b in typed.blocks}
+    return typed, verdicts
+
+
+def _verdict(program: Program, block: SpecBlock, reasons: dict[Value, str],
+             ctx: TypingContext, allow_over: bool) -> Verdict:
+    root = block.root
+    approx = root.type.approx
+    if approx.certifies:
+        return Verdict(block.name, root, True)
+    if approx is Approx.OVER and allow_over:
+        return Verdict(block.name, root, True, warning=(
+            f"spec `{block.name}` is accepted as an over-approximation on {ctx.backend}"
+            " (--allow-over): its set does not certify the spec"))
+    return Verdict(block.name, root, False, _rejection(program, block, reasons, ctx))
+
+
+def _rejection(program: Program, block: SpecBlock, reasons: dict[Value, str],
+               ctx: TypingContext) -> CompileError:
+    chain = _chain(program, block.root)
+    origin = chain[-1]
+    notes = [f"{format_instr(i)}    <- {reasons[i.result]}" for i in chain]
+    notes.reverse()  # from the origin up to the root, as the types arose
+    if block.root.type.approx is Approx.OVER:
+        notes.append(f"the root {block.root} must be exact or under to certify the spec")
+        hint = "pass --allow-over to accept an over-approximation that does not certify the spec"
+    else:
+        hint = "rewrite the spec (see DESIGN.md §5) or choose another backend"
+    message = (f"spec `{block.name}` is rejected for {ctx.backend}: {origin.op} {origin.result}"
+               f" is {origin.result.type}: {reasons[origin.result]}")
+    span = origin.span if origin.span.line else block.span
+    return CompileError(message, span, hint=hint, notes=tuple(notes))
+
+
+def _chain(program: Program, root: Value) -> list[Instr]:
+    """Root first, then down through the operands whose direction is not a certificate's.
+
+    Stops at the instruction whose operands (their own directions) are all
+    fine: that is where the bad direction arose. Invalid operands are
+    followed before over ones.
+    """
+    defs = program.defs
+    chain = [defs[root]]
+    while True:
+        bad = [v for v in chain[-1].operands if not v.type.approx.certifies]
+        if not bad:
+            return chain
+        bad.sort(key=lambda v: v.type.approx is not Approx.INVALID)
+        chain.append(defs[bad[0]])

@@ -1,0 +1,101 @@
+"""Type inference for one instruction under a typing context (DESIGN.md §5).
+
+The same function types instructions as passes build them (under the IDEAL
+context: every op exact, no disturbance, tubes) and re-types a program for a
+backend in the checker; it also says *why*, for rejection messages.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, field
+
+from .approx import Approx, join
+from .ops import OPS, Operand, RuleContext, is_final_forcing
+from .types import STATIC, TEMPORAL, SetType
+
+
+@dataclass(frozen=True)
+class Unsupported:
+    """A backend's declaration that it does not implement an op, and why."""
+
+    reason: str
+
+
+Direction = Approx | Unsupported
+
+
+@dataclass(frozen=True)
+class TypingContext:
+    backend: str = "ideal"
+    directions: Mapping[str, Direction] = field(default_factory=dict)  # missing: exact
+    disturbance: bool = False
+    tubes: bool = True
+
+
+IDEAL = TypingContext()
+
+
+def attrs_mention_time(op_name: str, attrs: dict) -> bool:
+    if op_name == "halfspace":
+        return any(v == "t" for v, _ in attrs["coeffs"])
+    if op_name == "prop":
+        from .affine import predicate_names
+        return "t" in predicate_names(attrs["pred"])
+    return False
+
+
+def infer(ctx: TypingContext, op_name: str, attrs: dict, operands: tuple,
+          defn: Callable) -> tuple[SetType, str]:
+    """The type of `op_name(operands; attrs)` and the reason for its direction.
+
+    `defn(value)` returns the instruction that defines an operand (for the
+    final-forcing test).
+    """
+    opdef = OPS[op_name]
+    kind = TEMPORAL if opdef.temporal or any(v.type.temporal for v in operands) else STATIC
+    varying = any(v.type.varying for v in operands) or attrs_mention_time(op_name, attrs)
+    direction = ctx.directions.get(op_name, Approx.EXACT)
+    if isinstance(direction, Unsupported):
+        return (SetType(Approx.INVALID, kind, varying),
+                f"the {ctx.backend} backend does not implement {op_name}: {direction.reason}")
+    rctx = RuleContext(disturbance=ctx.disturbance)
+
+    def read(tube: bool) -> tuple[Operand, ...]:
+        return tuple(Operand(str(v), v.type.tube_approx if tube else v.type.approx,
+                             v.type.temporal, _final_forcing(defn(v))) for v in operands)
+
+    core, why = opdef.rule(read(opdef.dynamic), attrs, rctx)
+    approx = join(direction, core)
+    if opdef.dynamic:
+        tube = approx
+        if not ctx.tubes and opdef.fresh_horizon is not None:
+            tube = join(approx, opdef.fresh_horizon(attrs))
+    else:
+        tube = join(direction, opdef.rule(read(True), attrs, rctx)[0])
+    reason = why
+    if direction is not Approx.EXACT:
+        reason += f"; {ctx.backend} computes {op_name} as {direction}"
+    if opdef.dynamic:
+        stale = [v for v in operands if v.type.tube is not None]
+        for v in stale:
+            reason += (f"; {v} is read as a tube, which its one set computed over a fresh"
+                       f" horizon (tubes = false) only {_approximates(v.type.tube)}")
+    return SetType(approx, kind, varying, tube), reason
+
+
+def _approximates(tube: Approx) -> str:
+    return {Approx.OVER: "over-approximates", Approx.UNDER: "under-approximates"}.get(
+        tube, f"approximates as {tube}")
+
+
+def _final_forcing(instr) -> bool:
+    return is_final_forcing(instr.op, tuple(v.type.temporal for v in instr.operands))
+
+
+def final_forcing(instr) -> bool:
+    """Public: whether the instruction's tube is final-forcing (DESIGN.md §5)."""
+    return _final_forcing(instr)
+
+
+__all__ = ["IDEAL", "Direction", "TypingContext", "Unsupported", "final_forcing", "infer"]

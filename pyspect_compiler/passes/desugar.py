@@ -1,0 +1,59 @@
+"""Desugaring into U, G, X, &, | and negated predicates (DESIGN.md §4).
+
+    F a      = true U a
+    a -> b   = nnf(!a) | b
+    a <-> b  = (a & b) | (nnf(!a) & nnf(!b))
+    a W b    = (a U b) | G a
+    a R b    = b W (a & b) = (b U (a & b)) | G b
+
+Negations are built in NNF (the Negator of the nnf pass), and whatever they
+produce is desugared too, so the result keeps negation on predicates only.
+"""
+
+from __future__ import annotations
+
+from ..ir.builder import Builder
+from ..ir.core import Instr, Program, Value
+from .base import rebuild, register
+from .nnf import Negator
+
+SUGAR = ("tl.eventually", "tl.implies", "tl.iff", "tl.weak_until", "tl.release")
+
+
+class Desugarer:
+    def __init__(self, b: Builder) -> None:
+        self.b = b
+        self.negator = Negator(b, self.emit)
+
+    def emit(self, op: str, operands: tuple[Value, ...], attrs: tuple = (), span=None) -> Value:
+        b, e = self.b, self.emit
+        kw = {} if span is None else {"span": span}
+        if op == "tl.eventually":
+            return b.emit("tl.until", (b.emit("true", **kw), operands[0]), (), **kw)
+        if op == "tl.implies":
+            a, c = operands
+            return b.emit("tl.or", (self.negator.negate(a), c), (), **kw)
+        if op == "tl.iff":
+            a, c = operands
+            both = b.emit("tl.and", (a, c), (), **kw)
+            neither = b.emit("tl.and", (self.negator.negate(a), self.negator.negate(c)), (), **kw)
+            return b.emit("tl.or", (both, neither), (), **kw)
+        if op == "tl.weak_until":
+            a, c = operands
+            return b.emit("tl.or", (b.emit("tl.until", (a, c), (), **kw),
+                                    b.emit("tl.always", (a,), (), **kw)), (), **kw)
+        if op == "tl.release":
+            a, c = operands
+            return e("tl.weak_until", (c, b.emit("tl.and", (a, c), (), **kw)), (), span)
+        return b.emit(op, operands, attrs, **kw)
+
+
+@register("desugar")
+def desugar(program: Program) -> Program:
+    state: dict[int, Desugarer] = {}
+
+    def rewrite(b: Builder, instr: Instr, operands: tuple[Value, ...]) -> Value:
+        d = state.setdefault(id(b), Desugarer(b))
+        return d.emit(instr.op, operands, instr.attrs, instr.span)
+
+    return rebuild(program, rewrite)

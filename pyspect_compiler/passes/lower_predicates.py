@@ -1,0 +1,111 @@
+"""Predicate lowering: affine predicates to boxes and halfspaces (DESIGN.md §4).
+
+    x in [a, b]            box x=[a, b]
+    e in [a, b]            e <= b and -e <= -a as halfspaces (e affine, not a lone state)
+    e0 op e1 op e2 ...     one halfspace per comparison, intersected (closed: < is <=);
+                           two comparisons bounding one state with unit coefficients
+                           and no t become that state's box bounds
+    true, false            universe, empty
+    complement of a box, halfspace or their intersection
+                           the exact union of the complementary halfspaces
+                           (a box's: its 2k outer halfspaces)
+
+A comparison without variables folds to universe or empty.
+"""
+
+from __future__ import annotations
+
+from ..ir.affine import Affine, Chain, Interval
+from ..ir.builder import Builder
+from ..ir.core import Instr, Program, Value
+from .base import copy, rebuild, register
+from .simplify import make_nary
+
+Constraint = tuple[tuple[tuple[str, float], ...], float]  # coeffs . v <= bound
+
+
+@register("lower-predicates")
+def lower_predicates(program: Program) -> Program:
+    def rewrite(b: Builder, instr: Instr, operands: tuple[Value, ...]) -> Value:
+        if instr.op == "prop":
+            return _set_of(b, _constraints(instr.attr("pred")), instr.span)
+        if instr.op in ("true", "false"):
+            return b.emit("universe" if instr.op == "true" else "empty", span=instr.span)
+        if instr.op == "complement":
+            outer = _complement(b, operands[0], instr.span)
+            if outer is not None:
+                return outer
+        if instr.op in ("intersect", "union"):
+            return make_nary(b, instr.op, list(operands), instr.span)  # flattens what we made
+        return copy(b, instr, operands)
+
+    return rebuild(program, rewrite)
+
+
+def _constraints(pred: Interval | Chain) -> list[Constraint] | None:
+    """The predicate as `coeffs . v <= bound` constraints; None when it is unsatisfiable."""
+    if isinstance(pred, Interval):
+        pairs = [(Affine((), pred.lo), "<=", pred.expr), (pred.expr, "<=", Affine((), pred.hi))]
+    else:
+        pairs = list(zip(pred.terms, pred.ops, pred.terms[1:], strict=False))
+    out: list[Constraint] = []
+    for left, op, right in pairs:
+        diff = left.plus(right.scaled(-1.0)) if op in ("<", "<=") else right.plus(left.scaled(-1))
+        if not diff.coeffs:
+            if diff.const > 0:
+                return None
+            continue
+        out.append((diff.coeffs, -diff.const))
+    return out
+
+
+def _set_of(b: Builder, constraints: list[Constraint] | None, span) -> Value:
+    if constraints is None:
+        return b.emit("empty", span=span)
+    bounds: dict[str, list[float]] = {}
+    for coeffs, bound in constraints:
+        if len(coeffs) == 1 and abs(coeffs[0][1]) == 1 and coeffs[0][0] != "t":
+            name, c = coeffs[0]
+            pair = bounds.setdefault(name, [None, None])
+            k, limit = (0, max) if c < 0 else (1, min)
+            pair[k] = c * bound if pair[k] is None else limit(pair[k], c * bound)
+    box = {n: lh for n, lh in bounds.items() if None not in lh}
+    parts = [b.emit("halfspace", (), (("coeffs", coeffs), ("bound", float(bound))), span)
+             for coeffs, bound in constraints if not _in_box(coeffs, box)]
+    if box:
+        if any(lo > hi for lo, hi in box.values()):
+            return b.emit("empty", span=span)
+        bounds_attr = tuple((n, float(lo), float(hi)) for n, (lo, hi) in box.items())
+        parts.insert(0, b.emit("box", (), (("bounds", bounds_attr),), span))
+    if not parts:
+        return b.emit("universe", span=span)
+    return b.emit_nary("intersect", parts, span)
+
+
+def _in_box(coeffs, box: dict) -> bool:
+    return len(coeffs) == 1 and coeffs[0][0] in box and abs(coeffs[0][1]) == 1
+
+
+def _complement(b: Builder, value: Value, span) -> Value | None:
+    """The exact complement of a lowered predicate, or None when it is not one."""
+    instr = b.defn(value)
+    if instr.op in ("universe", "empty"):
+        return b.emit("empty" if instr.op == "universe" else "universe", span=span)
+    pieces = [b.defn(v) for v in instr.operands] if instr.op == "intersect" else [instr]
+    if not all(p.op in ("box", "halfspace") for p in pieces):
+        return None
+    outer: list[Value] = []
+    for p in pieces:
+        for coeffs, bound in _as_constraints(p):
+            flipped = tuple((v, -c) for v, c in coeffs)
+            outer.append(b.emit("halfspace", (), (("coeffs", flipped), ("bound", -bound)), span))
+    return b.emit_nary("union", outer, span) if outer else b.emit("empty", span=span)
+
+
+def _as_constraints(instr: Instr) -> list[Constraint]:
+    if instr.op == "halfspace":
+        return [(instr.attr("coeffs"), instr.attr("bound"))]
+    out: list[Constraint] = []
+    for name, lo, hi in instr.attr("bounds"):
+        out += [(((name, -1.0),), -lo), (((name, 1.0),), hi)]
+    return out

@@ -1,0 +1,123 @@
+"""Simplifications that never lose precision (DESIGN.md §4).
+
+`&` and `|` (and intersect/union) are n-ary, associative and commutative:
+nested ones are flattened, duplicates dropped (a & a = a; structurally equal
+subformulas are one value here, the builder hash-conses), `true`/`false`
+absorbed. Then the LTL equivalences merge operands:
+
+    G a & G b = G (a & b)          X a & X b = X (a & b)   (weak nexts likewise)
+    a U b | a U c = a U (b | c)    X a | X b = X (a | b)   (so F a | F b = F (a | b))
+    F a | F b = F (a | b)          (before desugaring)
+
+An intersection of two temporal sets is over; the merged forms are exact,
+and a disjunction of reaches stays final-forcing.
+
+Linear time: a nested `&` used only by its parent `&` is not emitted; its
+operands are spliced into the parent's list once, when the outermost `&` of
+the nest is emitted (an iterative walk), so chains of any depth cost O(n).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from ..ir.builder import Builder
+from ..ir.core import Instr, Program, Value
+from .base import copy, rebuild, register
+
+NARY = ("tl.and", "tl.or", "intersect", "union")
+TOP = {"tl.and": "true", "tl.or": "false", "intersect": "universe", "union": "empty"}
+BOTTOM = {"tl.and": "false", "tl.or": "true", "intersect": "empty", "union": "universe"}
+
+
+@dataclass(frozen=True)
+class Nest:
+    """The (rewritten) operands of a nested n-ary op that its parent absorbs."""
+
+    items: tuple
+
+
+@register("simplify")
+def simplify(program: Program) -> Program:
+    uses = program.use_counts
+    parent_op = {v: i.op for i in program.instrs() for v in i.operands}
+
+    def rewrite(b: Builder, instr: Instr, operands: tuple) -> Value | Nest:
+        if instr.op in NARY:
+            if uses.get(instr.result, 0) == 1 and parent_op.get(instr.result) == instr.op:
+                return Nest(operands)
+            return make_nary(b, instr.op, _flatten(operands), instr.span)
+        return copy(b, instr, operands)
+
+    return rebuild(program, rewrite, hashcons=True)
+
+
+def _flatten(items: tuple) -> list[Value]:
+    out: list[Value] = []
+    stack = list(reversed(items))
+    while stack:
+        item = stack.pop()
+        if isinstance(item, Nest):
+            stack.extend(reversed(item.items))
+        else:
+            out.append(item)
+    return out
+
+
+def make_nary(b: Builder, op: str, operands: list[Value], span) -> Value:
+    """The simplest value equal to `op(operands)`."""
+    flat: list[Value] = []
+    for v in operands:
+        inner = b.defn(v)
+        flat.extend(inner.operands if inner.op == op else (v,))
+    seen: dict[Value, None] = {}
+    for v in flat:
+        top = b.defn(v).op
+        if top == BOTTOM[op]:
+            return v
+        if top != TOP[op]:
+            seen.setdefault(v, None)
+    items = _merge(b, op, list(seen), span) if op.startswith("tl.") else list(seen)
+    if not items:
+        return b.emit(TOP[op], span=span)
+    return b.emit_nary(op, items, span)
+
+
+def _merge(b: Builder, op: str, items: list[Value], span) -> list[Value]:
+    """Apply the merges of the module docstring; merged values take the first one's place."""
+    groups: dict[tuple, list[Value]] = {}
+    for v in items:
+        key = _merge_key(b.defn(v), op)
+        if key is not None:
+            groups.setdefault(key, []).append(v)
+    out: list[Value] = []
+    done: set[tuple] = set()
+    for v in items:
+        key = _merge_key(b.defn(v), op)
+        if key is None or len(groups[key]) == 1:
+            out.append(v)
+        elif key not in done:
+            done.add(key)
+            out.append(_merged(b, op, key, groups[key], span))
+    return out
+
+
+def _merge_key(instr: Instr, op: str) -> tuple | None:
+    if instr.op == "tl.next":
+        return ("tl.next", instr.attr("strong"))
+    if op == "tl.and" and instr.op == "tl.always":
+        return ("tl.always",)
+    if op == "tl.or" and instr.op == "tl.eventually":
+        return ("tl.eventually",)
+    if op == "tl.or" and instr.op == "tl.until":
+        return ("tl.until", instr.operands[0])
+    return None
+
+
+def _merged(b: Builder, op: str, key: tuple, group: list[Value], span) -> Value:
+    defs = [b.defn(v) for v in group]
+    if key[0] == "tl.until":
+        rights = make_nary(b, op, [d.operands[1] for d in defs], span)
+        return b.emit("tl.until", (key[1], rights), (), defs[0].span)
+    inner = make_nary(b, op, [d.operands[0] for d in defs], span)
+    return b.emit(defs[0].op, (inner,), defs[0].attrs, defs[0].span)
