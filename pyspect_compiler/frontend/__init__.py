@@ -1,4 +1,4 @@
-"""The front end: spec text -> resolved, frozen AST (`parse`), and formulas alone (`parse_formula`)."""
+"""The front end: spec text -> resolved, frozen AST (`parse`); formulas alone (`parse_formula`)."""
 
 from __future__ import annotations
 

@@ -42,7 +42,8 @@ def numbers_only(what: str) -> dict[str, tuple[str, str]]:
 def text_of(span: Span) -> str:
     """The source text a single-line span covers (for messages)."""
     line = span.source_line()
-    return line[span.col - 1:span.end_col - 1] if span.end_line == span.line else line[span.col - 1:]
+    end = span.end_col - 1 if span.end_line == span.line else len(line)
+    return line[span.col - 1:end]
 
 
 def fold(expr: A.Expr, scope: Scope) -> A.Expr:
@@ -53,7 +54,9 @@ def fold(expr: A.Expr, scope: Scope) -> A.Expr:
         return resolve_name(expr, scope)
     if isinstance(expr, A.Neg):
         inner = fold(expr.operand, scope)
-        return A.Num(-inner.value, expr.span) if isinstance(inner, A.Num) else A.Neg(inner, expr.span)
+        if isinstance(inner, A.Num):
+            return A.Num(-inner.value, expr.span)
+        return A.Neg(inner, expr.span)
     if isinstance(expr, A.BinOp):
         left, right = fold(expr.left, scope), fold(expr.right, scope)
         if isinstance(left, A.Num) and isinstance(right, A.Num):

@@ -16,7 +16,7 @@ from . import ast as A
 from .fold import ROLE_WORDS, Scope, fold, numbers_only
 from .formulas import FormulaRules, check_prop_cycles, resolve_formula
 from .system import resolve_system
-from .transform import BackendItem, HorizonItem, LogicItem, SystemItem
+from .transform import BackendItem, Declared, HorizonItem, LogicItem, SystemItem
 
 LOGICS = ("ltl", "ltl_ct")
 RESERVED = {
@@ -27,17 +27,29 @@ RESERVED = {
 }
 
 
+def declared_kind(node: object) -> str:
+    if isinstance(node, A.VarDecl):
+        return node.role
+    return {A.ConstDecl: "const", A.PropDecl: "prop", A.SpecDecl: "spec"}[type(node)]
+
+
 def declared_names(items: tuple) -> list[tuple[str, str, Span]]:
-    """(name, kind, span) of every named declaration, in source order."""
+    """(name, kind, span of the name) of every named declaration, in source order."""
     out = []
     for item in items:
-        if isinstance(item, A.ConstDecl):
-            out.append((item.name, "const", item.span))
-        elif isinstance(item, A.PropDecl | A.SpecDecl):
-            out.append((item.name, "prop" if isinstance(item, A.PropDecl) else "spec", item.span))
-        elif isinstance(item, SystemItem):
-            out += [(v.name, v.role, v.span) for v in item.items if isinstance(v, A.VarDecl)]
+        inner = item.items if isinstance(item, SystemItem) else (item,)
+        out += [(d.node.name, declared_kind(d.node), d.name_span)
+                for d in inner if isinstance(d, Declared)]
     return out
+
+
+def unwrap(items: tuple) -> tuple:
+    """The items with every Declared replaced by its node (name spans are no longer needed)."""
+    def plain(item: object) -> object:
+        return item.node if isinstance(item, Declared) else item
+
+    return tuple(item._replace(items=tuple(plain(i) for i in item.items))
+                 if isinstance(item, SystemItem) else plain(item) for item in items)
 
 
 def check_names(items: tuple) -> dict[str, str]:
@@ -94,7 +106,8 @@ def predicate_scope(kinds: dict[str, str], consts: dict[str, float],
     """Predicates use states and, in continuous time, t."""
     discrete = system is not None and system.time == "discrete"
     role_msg = "a proposition cannot use {role} '{{name}}'"
-    role_hint = "propositions are sets of states; inputs and disturbances are quantified by the solver"
+    role_hint = ("propositions are sets of states; inputs and disturbances are quantified "
+                 "by the solver")
     why_not = {r: (role_msg.format(role=r), role_hint) for r in ("input", "disturbance")}
     why_not["time"] = ("time 't' in a discrete-time system",
                        "t is continuous time; a discrete system (x+ = ...) has steps, not time")
@@ -137,8 +150,9 @@ def resolve_backends(items: tuple, system: A.System | None) -> tuple[A.BackendBl
     return tuple(out)
 
 
-def resolve_file(items: tuple, path: str, source: str) -> A.SpecFile:
-    kinds = check_names(items)
+def resolve_file(declared: tuple, path: str, source: str) -> A.SpecFile:
+    kinds = check_names(declared)
+    items = unwrap(declared)
     consts = resolve_consts(items, kinds)
     const_values = {c.name: c.value for c in consts}
     system_item = single(items, SystemItem, "system")

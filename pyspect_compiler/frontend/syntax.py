@@ -16,7 +16,7 @@ from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput
 from ..diagnostics import CompileError, Span
 
 # Terminals whose presence in the expected set identifies what the parser wanted.
-FORMULA_STARTERS = {"BANG", "NOT", "TRUE", "FALSE", "LBRACE"}
+FORMULA_STARTERS = {"BANG", "NOT", "G", "LBRACE"}
 EXPRESSION_STARTERS = {"NAME", "NUMBER", "LPAR", "MINUS"}
 DECLARATION_STARTERS = {"LOGIC", "CONST", "SYSTEM", "PROP", "SPEC", "HORIZON", "BACKEND"}
 SYSTEM_STARTERS = {"STATE", "INPUT", "DISTURBANCE"}
@@ -25,12 +25,27 @@ WORDS = {"NAME": "a name", "NUMBER": "a number", "STRING": "a string", "CMP": "a
          "$END": "the end of the file", "PERIODIC": "'periodic'"}
 
 
+class NamesEverywhere:
+    """A no-op post-lexer that makes the contextual lexer try NAME in every state.
+
+    Without it, a state that accepts only keywords lexes `consts` as `const` + `s`
+    and `p Until q` as `p U ntil q`; with it the longest word wins and is
+    reported whole ("unexpected name 'consts'").
+    """
+
+    always_accept = ("NAME",)
+
+    def process(self, stream):
+        return stream
+
+
 @cache
 def spec_parser() -> Lark:
     """The LALR parser (strict: any grammar conflict or terminal collision is an error)."""
     text = resources.files("pyspect_compiler.grammars").joinpath("spec.lark").read_text("utf-8")
     return Lark(text, parser="lalr", lexer="contextual", strict=True, propagate_positions=True,
-                start=["start", "formula_text", "override_value"], maybe_placeholders=True)
+                start=["start", "formula_text", "override_value"], maybe_placeholders=True,
+                postlex=NamesEverywhere())
 
 
 def parse_tree(text: str, file: str, start: str = "start") -> Tree:
@@ -46,7 +61,7 @@ def syntax_error(err: UnexpectedInput, text: str, file: str) -> CompileError:
         return unexpected_character(err, text, file)
     if isinstance(err, UnexpectedToken | UnexpectedEOF):
         token = getattr(err, "token", None)
-        expected = set(getattr(err, "expected", ()) or ())
+        expected = expected_terminals(err)
         if token is None or token.type == "$END":
             span = end_span(text, file)
             return CompileError(f"unexpected end of file; expected {describe(expected)}", span,
@@ -57,6 +72,18 @@ def syntax_error(err: UnexpectedInput, text: str, file: str) -> CompileError:
         return CompileError(f"unexpected {show_token(token)}; expected {describe(expected)}",
                             span, hint=hint_for(expected))
     return CompileError("syntax error", end_span(text, file))
+
+
+def expected_terminals(err: UnexpectedInput) -> set[str]:
+    """The terminals the parser state accepts. Taken from the parse table, because when the
+    contextual lexer fails first, Lark's `expected` lists only that lexer's terminals (with
+    every keyword folded into NAME)."""
+    state = getattr(err, "state", None)
+    try:
+        actions = state.parse_conf.parse_table.states[state.position]
+    except AttributeError:
+        return set(getattr(err, "expected", ()) or ())
+    return {name for name in actions if name == "$END" or name.isupper() or name.startswith("__")}
 
 
 def unexpected_character(err: UnexpectedCharacters, text: str, file: str) -> CompileError:
@@ -90,10 +117,14 @@ def describe(expected: set[str]) -> str:
     """What the parser wanted, in words."""
     if expected & FORMULA_STARTERS and "NAME" in expected:
         return "a formula"
-    if EXPRESSION_STARTERS <= expected:
+    if expected >= EXPRESSION_STARTERS:
         return "an expression"
     if expected & DECLARATION_STARTERS:
         return "a declaration (logic, const, system, prop, spec, horizon, backend)"
+    if "STRING" in expected:
+        return "an option value (a number, a name, a string, true/false or a list)"
+    if "QUOTE" in expected:
+        return "\"'\" or '+' (an equation: x' = ... or x+ = ...)"
     if expected & SYSTEM_STARTERS:
         return "a state, input or disturbance declaration, an equation, or '}'"
     if "SEMICOLON" in expected and len(expected) > 3:
@@ -123,6 +154,10 @@ def hint_for(expected: set[str]) -> str:
         return "write a number, a constant, a variable or a parenthesized expression"
     if what.startswith("a declaration"):
         return "a spec file is a sequence of declarations, each ending with ';'"
+    if what.startswith("an option value"):
+        return "write e.g. `grid = [91, 91];` or `accuracy = weno5;`"
+    if what.startswith("\"'\""):
+        return "an equation names a state: `x' = v;` (continuous) or `x+ = x + v;` (discrete)"
     if what.startswith("a state"):
         return "a system holds `state x in [lo, hi];`, `input u in [lo, hi];` and `x' = expr;`"
     if "SEMICOLON" in expected:

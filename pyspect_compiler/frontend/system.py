@@ -16,7 +16,7 @@ def resolve_system(item: SystemItem, kinds: dict[str, str], consts: dict[str, fl
     if not states:
         raise CompileError(f"system '{item.name}' has no states", item.name_span,
                            hint="declare one with `state x in [lo, hi];`")
-    equations = [e for e in item.items if isinstance(e, tuple)]
+    equations = [e for e in item.items if isinstance(e, tuple) and isinstance(e[0], A.Equation)]
     by_state = check_equations(equations, kinds)
     for state in states:
         if state.name not in by_state:

@@ -18,10 +18,18 @@ from lark import Token, Transformer, Tree, v_args
 from ..diagnostics import CompileError, Span
 from . import ast as A
 
+
 class LogicItem(NamedTuple):
     name: str
     name_span: Span
     span: Span
+
+
+class Declared(NamedTuple):
+    """A named declaration with the span of its name (where duplicates are reported)."""
+
+    node: A.ConstDecl | A.PropDecl | A.SpecDecl | A.VarDecl
+    name_span: Span
 
 
 class HorizonItem(NamedTuple):
@@ -30,7 +38,7 @@ class HorizonItem(NamedTuple):
 
 
 class SystemItem(NamedTuple):
-    """items: VarDecl, or (Equation, span of the state name)."""
+    """items: Declared(VarDecl), or (Equation, span of the state name)."""
 
     name: str
     name_span: Span
@@ -223,13 +231,14 @@ class ToAst(Transformer):
         return LogicItem(str(name), self.span(name), self.span(meta))
 
     def const_decl(self, meta, name, expr):
-        return A.ConstDecl(str(name), as_expr(expr), math.nan, self.span(meta))
+        return Declared(A.ConstDecl(str(name), as_expr(expr), math.nan, self.span(meta)),
+                        self.span(name))
 
     def prop_decl(self, meta, name, body):
-        return A.PropDecl(str(name), as_formula(body), self.span(meta))
+        return Declared(A.PropDecl(str(name), as_formula(body), self.span(meta)), self.span(name))
 
     def spec_decl(self, meta, name, body):
-        return A.SpecDecl(str(name), as_formula(body), self.span(meta))
+        return Declared(A.SpecDecl(str(name), as_formula(body), self.span(meta)), self.span(name))
 
     def horizon_decl(self, meta, expr):
         return HorizonItem(as_expr(expr), self.span(meta))
@@ -239,8 +248,8 @@ class ToAst(Transformer):
 
     def _var(self, role, meta, name, interval, periodic=None):
         lo, hi, _ = interval
-        return A.VarDecl(str(name), role, math.nan, math.nan, periodic is not None,
-                         self.span(meta), lo, hi)
+        return Declared(A.VarDecl(str(name), role, math.nan, math.nan, periodic is not None,
+                                  self.span(meta), lo, hi), self.span(name))
 
     def state_decl(self, meta, name, interval, periodic=None):
         return self._var("state", meta, name, interval, periodic)
