@@ -1,0 +1,16 @@
+"""The hybrid-zonotope runtime that generated hz programs call.
+
+    from pyspect_compiler.backends.hz import runtime as rt
+    ctx = rt.HZContext(system, horizon, tubes=True, reduction="exact")
+    p = rt.box(ctx, {"x": (-50, 50)})
+    result = rt.realize(ctx, lambda ctx: {"safe": rt.always_d(ctx, p)})
+"""
+
+from .context import HZContext, Tube
+from .result import HZResult, realize
+from .sets import box, complement, empty, halfspace, intersect, union, universe
+from .temporal import always_d, pre, until_d
+from .zonotope import HybridZonotope
+
+__all__ = ["HZContext", "HZResult", "HybridZonotope", "Tube", "always_d", "box", "complement",
+           "empty", "halfspace", "intersect", "pre", "realize", "union", "universe", "until_d"]

@@ -1,0 +1,85 @@
+"""The realization context: the system, the horizon, options, and tubes.
+
+A value is either one `HybridZonotope` (static: the same at every step) or a
+`Tube` (one set per step k = 0..N). Binary set operations broadcast a static
+operand over a tube.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+
+from ....dynamics.model import LinearSystem
+from .zonotope import HybridZonotope, box_set
+
+REDUCTIONS = ("exact", "none", "under")
+
+
+@dataclass(eq=False)
+class Tube:
+    """Sat_k for k = 0..N; `sets[k]` is the set at step k (time k * dt)."""
+
+    sets: list[HybridZonotope]
+
+    def __len__(self) -> int:
+        return len(self.sets)
+
+
+Value = HybridZonotope | Tube
+
+
+class HZContext:
+    """Everything the runtime ops need: dynamics, steps N = round(horizon / dt), options."""
+
+    def __init__(self, system: LinearSystem, horizon: float, tubes: bool = True,
+                 reduction: str = "exact", max_generators: int | None = None) -> None:
+        if reduction not in REDUCTIONS:
+            raise ValueError(f"reduction must be one of {REDUCTIONS}, got {reduction!r}")
+        if reduction == "under" and max_generators is None:
+            raise ValueError("reduction='under' needs max_generators")
+        self.system = system
+        self.horizon = float(horizon)
+        self.steps = int(round(horizon / system.dt))
+        self.tubes = bool(tubes)
+        self.reduction = reduction
+        self.max_generators = max_generators
+        self.A = np.asarray(system.A, dtype=float)
+        self.B = np.asarray(system.B, dtype=float).reshape(system.n, -1)
+        self.c_sys = np.asarray(system.c, dtype=float).reshape(-1)
+        self.state_box = box_set(np.asarray(system.state_lo, float),
+                                 np.asarray(system.state_hi, float))
+        self.input_box = box_set(np.asarray(system.u_lo, float), np.asarray(system.u_hi, float))
+        self.pre_cache: dict[int, tuple] = {}     # id(constraint set) -> its precomputed rows
+        self._keep: list[HybridZonotope] = []     # keeps cached sets alive (ids stay unique)
+
+    @property
+    def n(self) -> int:
+        return self.system.n
+
+    @property
+    def state_names(self) -> tuple[str, ...]:
+        return self.system.state_names
+
+    def state_index(self, name: str) -> int:
+        try:
+            return self.system.state_names.index(name)
+        except ValueError:
+            raise ValueError(f"unknown state {name!r}; states are "
+                             f"{', '.join(self.system.state_names)}") from None
+
+    def remember(self, Z: HybridZonotope) -> None:
+        self._keep.append(Z)
+
+
+def at_step(value: Value, k: int) -> HybridZonotope:
+    return value.sets[k] if isinstance(value, Tube) else value
+
+
+def broadcast(ctx: HZContext, fn: Callable[..., HybridZonotope], *values: Value) -> Value:
+    """Apply `fn` to static sets, or stepwise when any operand is a tube."""
+    if not any(isinstance(v, Tube) for v in values):
+        return fn(*values)
+    return Tube([fn(*(at_step(v, k) for v in values)) for k in range(ctx.steps + 1)])

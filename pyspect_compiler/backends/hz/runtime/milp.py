@@ -1,0 +1,113 @@
+"""Emptiness, point membership and bounds of hybrid zonotopes by MILP (HiGHS).
+
+Binaries xb in {-1, 1} enter the solver as 0-1 integers w with xb = 2 w - 1.
+A set without binaries is an LP (`linprog`); otherwise `milp`.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import scipy.sparse as sp
+from scipy.optimize import LinearConstraint, linprog, milp
+
+from .zonotope import HybridZonotope
+
+_FEASIBLE, _INFEASIBLE = 0, 2
+
+
+def _factor_system(Z: HybridZonotope) -> tuple[sp.csr_array, np.ndarray, sp.csr_array, np.ndarray]:
+    """(A_eq, b_eq) of the factor constraints and (G, c) of the map, in 0-1 binaries."""
+    key = "factor_system"
+    if key not in Z.cache:
+        Ab, Gb = Z.Ab.csr(), Z.Gb.csr()
+        ones = np.ones(Z.ngb)
+        A = sp.hstack([Z.Ac.csr(), 2.0 * Ab], format="csr")
+        b = Z.b.dense() + Ab @ ones
+        G = sp.hstack([Z.Gc.csr(), 2.0 * Gb], format="csr")
+        c = Z.c - Gb @ ones
+        Z.cache[key] = (A, b, G, c)
+    return Z.cache[key]
+
+
+def _solve(Z: HybridZonotope, A: sp.csr_array, b: np.ndarray, cost: np.ndarray):
+    """Minimize cost·x over the factors subject to A x = b; returns the scipy result."""
+    n_var = Z.ngc + Z.ngb
+    lo = np.concatenate([-np.ones(Z.ngc), np.zeros(Z.ngb)])
+    hi = np.ones(n_var)
+    if Z.ngb == 0:
+        if A.shape[0] == 0:
+            A, b = None, None
+        return linprog(cost, A_eq=A, b_eq=b, bounds=np.column_stack([lo, hi]), method="highs")
+    integrality = np.concatenate([np.zeros(Z.ngc), np.ones(Z.ngb)])
+    cons = [LinearConstraint(A, b, b)] if A.shape[0] else []
+    from scipy.optimize import Bounds
+    return milp(cost, constraints=cons, integrality=integrality, bounds=Bounds(lo, hi))
+
+
+def is_empty(Z: HybridZonotope) -> bool:
+    """True when no factor values satisfy the constraints."""
+    if Z.known_empty:
+        return True
+    if "empty" not in Z.cache:
+        A, b, _G, _c = _factor_system(Z)
+        res = _solve(Z, A, b, np.zeros(Z.ngc + Z.ngb))
+        Z.cache["empty"] = res.status == _INFEASIBLE or (res.status != _FEASIBLE and
+                                                          not _has_solution(res))
+    return Z.cache["empty"]
+
+
+def contains(Z: HybridZonotope, point: np.ndarray) -> bool:
+    """Exact point membership (up to the solver's feasibility tolerance, about 1e-7)."""
+    if Z.known_empty:
+        return False
+    point = np.asarray(point, dtype=float).reshape(-1)
+    if Z.box is not None:
+        return bool(np.all(point >= Z.box[0]) and np.all(point <= Z.box[1]))
+    A, b, G, c = _factor_system(Z)
+    A_all = sp.vstack([A, G], format="csr")
+    b_all = np.concatenate([b, point - c])
+    res = _solve(Z, A_all, b_all, np.zeros(Z.ngc + Z.ngb))
+    return res.status == _FEASIBLE
+
+
+def support(Z: HybridZonotope, direction: np.ndarray) -> float:
+    """max direction·z over Z (-inf when Z is empty)."""
+    direction = np.asarray(direction, dtype=float)
+    A, b, G, c = _factor_system(Z)
+    cost = -(G.T @ direction)
+    res = _solve(Z, A, b, np.asarray(cost).reshape(-1))
+    if res.status != _FEASIBLE:
+        return -np.inf
+    return float(-res.fun + direction @ c)
+
+
+def bounds(Z: HybridZonotope) -> tuple[np.ndarray, np.ndarray]:
+    """The tightest box around Z: 2 n optimizations."""
+    eye = np.eye(Z.n)
+    hi = np.array([support(Z, e) for e in eye])
+    lo = np.array([-support(Z, -e) for e in eye])
+    return lo, hi
+
+
+def feasible_leaves(Z: HybridZonotope, limit: int = 4096) -> list[np.ndarray]:
+    """All binary assignments (in {-1, 1}) whose continuous part is feasible."""
+    if Z.ngb == 0:
+        return [np.zeros(0)] if not is_empty(Z) else []
+    if 2 ** Z.ngb > limit:
+        raise ValueError(f"too many binary factors to enumerate ({Z.ngb})")
+    Ac, Ab, b = Z.Ac.csr(), Z.Ab.csr(), Z.b.dense()
+    leaves = []
+    for code in range(2 ** Z.ngb):
+        xb = np.array([1.0 if (code >> i) & 1 else -1.0 for i in range(Z.ngb)])
+        rhs = b - Ab @ xb
+        res = linprog(np.zeros(Z.ngc), A_eq=Ac if Ac.shape[0] else None,
+                      b_eq=rhs if Ac.shape[0] else None,
+                      bounds=(-1, 1), method="highs") if Z.ngc else None
+        ok = res.status == _FEASIBLE if res is not None else bool(np.allclose(rhs, 0))
+        if ok:
+            leaves.append(xb)
+    return leaves
+
+
+def _has_solution(res) -> bool:
+    return getattr(res, "x", None) is not None

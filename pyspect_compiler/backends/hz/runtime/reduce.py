@@ -1,0 +1,124 @@
+"""Size reductions. `reduce_exact` keeps the set exactly equal; `reduce_under`
+returns a subset and is used only when the user asks for it (it makes the ops
+it touches under-approximations).
+
+Exact steps:
+- factors with no entry anywhere are dropped (they change nothing);
+- all-zero rows with b = 0 are dropped (an all-zero row with b != 0: empty set);
+- implied bounds: if row i gives |xi_j| <= (|b_i| + sum_{l != j} |a_il|) / |a_ij| <= 1
+  with every other factor of row i in its box, xi_j's box is redundant, so xi_j is
+  solved from row i and substituted: one factor and one row fewer. Pairs (i, j) are
+  taken in batches where no chosen factor appears in another chosen row, so every
+  bound used is implied by factors that keep their boxes (no circular argument).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import scipy.sparse as sp
+
+from .zonotope import Blocks, HybridZonotope, Vec, empty_set
+
+
+def _unpack(Z: HybridZonotope):
+    A = sp.hstack([Z.Ac.csr(), Z.Ab.csr()], format="csc")
+    G = sp.hstack([Z.Gc.csr(), Z.Gb.csr()], format="csc")
+    return A, G, Z.b.dense().copy(), Z.c.copy()
+
+
+def _pack(A, G, b, c, ngc: int, box=None) -> HybridZonotope:
+    A, G = sp.csc_array(A), sp.csc_array(G)
+    def blk(M):
+        coo = sp.coo_array(M)
+        return Blocks.from_coo(coo.row.astype(np.int64), coo.col.astype(np.int64),
+                               coo.data.astype(float), coo.shape)
+    return HybridZonotope(blk(G[:, :ngc]), blk(G[:, ngc:]), c, blk(A[:, :ngc]), blk(A[:, ngc:]),
+                          Vec.of(b), box=box)
+
+
+def _pick_pairs(A: sp.csr_array, b: np.ndarray, ngc: int) -> list[tuple[int, int]]:
+    absA = abs(A)
+    row_sum = np.asarray(absA.sum(axis=1)).reshape(-1)
+    coo = sp.coo_array(absA)
+    ok = (coo.col < ngc) & (np.abs(b[coo.row]) + row_sum[coo.row] - coo.data <= coo.data)
+    ok &= coo.data > 1e-12 * np.maximum(row_sum[coo.row], 1.0)
+    cand_rows, cand_cols = coo.row[ok], coo.col[ok]
+    if len(cand_rows) == 0:
+        return []
+    Acsc, Acsr = sp.csc_array(A), sp.csr_array(A)
+    blocked_rows, blocked_cols, pairs, used_rows = set(), set(), [], set()
+    order = np.argsort(-coo.data[ok] / np.maximum(row_sum[cand_rows], 1e-300))
+    for i, j in zip(cand_rows[order], cand_cols[order], strict=True):
+        if i in used_rows or i in blocked_rows or j in blocked_cols:
+            continue
+        pairs.append((int(i), int(j)))
+        used_rows.add(i)
+        blocked_rows.update(Acsc.indices[Acsc.indptr[j]:Acsc.indptr[j + 1]].tolist())
+        blocked_cols.update(Acsr.indices[Acsr.indptr[i]:Acsr.indptr[i + 1]].tolist())
+    return pairs
+
+
+def _eliminate(A, G, b, c, pairs):
+    rows = np.array([i for i, _ in pairs])
+    cols = np.array([j for _, j in pairs])
+    A = sp.csc_array(A)
+    piv = A[rows, cols]
+    A_rows = sp.csr_array(A[rows, :])
+    SA = sp.csc_array(A[:, cols]) @ sp.diags_array(1.0 / piv)
+    SG = sp.csc_array(G[:, cols]) @ sp.diags_array(1.0 / piv)
+    A_new = A - SA @ A_rows
+    G_new = G - SG @ A_rows
+    b_new = b - SA @ b[rows]
+    c_new = c + SG @ b[rows]
+    keep_r = np.setdiff1d(np.arange(A.shape[0]), rows)
+    keep_c = np.setdiff1d(np.arange(A.shape[1]), cols)
+    return (sp.csc_array(A_new)[keep_r][:, keep_c], sp.csc_array(G_new)[:, keep_c],
+            b_new[keep_r], c_new, len(cols))
+
+
+def reduce_exact(Z: HybridZonotope, rounds: int = 20) -> HybridZonotope:
+    """An equal set with no more factors or rows."""
+    if Z.known_empty or Z.box is not None:
+        return Z
+    A, G, b, c = _unpack(Z)
+    ngc = Z.ngc
+    for _ in range(rounds):
+        A, G, b, ngc, empty = _drop_unused(A, G, b, ngc)
+        if empty:
+            return empty_set(Z.n)
+        pairs = _pick_pairs(sp.csr_array(A), b, ngc)
+        if not pairs:
+            break
+        A, G, b, c, removed = _eliminate(A, G, b, c, pairs)
+        ngc -= removed
+    A, G, b, ngc, empty = _drop_unused(A, G, b, ngc)
+    if empty:
+        return empty_set(Z.n)
+    return _pack(A, G, b, c, ngc)
+
+
+def _drop_unused(A, G, b, ngc):
+    A, G = sp.csc_array(A), sp.csc_array(G)
+    A.eliminate_zeros()
+    G.eliminate_zeros()
+    row_nnz = np.diff(sp.csr_array(A).indptr)
+    zero_rows = row_nnz == 0
+    if np.any(np.abs(b[zero_rows]) > 1e-12):
+        return A, G, b, ngc, True
+    used = (np.diff(A.indptr) + np.diff(G.indptr)) > 0
+    keep_c = np.nonzero(used)[0]
+    keep_r = np.nonzero(~zero_rows)[0]
+    ngc_new = int(np.sum(used[:ngc]))
+    return A[keep_r][:, keep_c], G[:, keep_c], b[keep_r], ngc_new, False
+
+
+def reduce_under(Z: HybridZonotope, max_generators: int) -> HybridZonotope:
+    """A subset with at most `max_generators` continuous factors: the factors with the
+    smallest columns in [Gc; Ac] are fixed at 0 (every such point is in Z)."""
+    if Z.ngc <= max_generators:
+        return Z
+    A, G, b, c = _unpack(Z)
+    norms = np.asarray(np.sqrt(abs(sp.vstack([G[:, :Z.ngc], A[:, :Z.ngc]])).power(2).sum(axis=0)))
+    drop = np.argsort(norms.reshape(-1))[:Z.ngc - max_generators]
+    keep = np.setdiff1d(np.arange(A.shape[1]), drop)
+    return _pack(A[:, keep], G[:, keep], b, c, Z.ngc - len(drop))

@@ -1,0 +1,148 @@
+"""Discrete-time temporal operators: pre (X), until_d (U), always_d (G).
+
+Pre(T; C) = [I 0]((C x U) ∩_[A B] T) = {z in C | ∃u in U: A z + B u + c in T},
+built in one fused step: its factors are T's, then C's, then the input's; its
+rows are T's, C's, then n coupling rows. Since every value lies in the state
+box, C ∩ Pre(T; box) = Pre(T; C), so always_d adds per step only C's and the
+input's factors and n rows (plus C's own rows); the box is never re-added.
+
+until_d uses a chain of switched steps instead of a union per step (which
+would copy all of Sat_{k+1}'s factors into slack rows, doubling the size every
+step): core_k embeds core_{k+1}, T_k switched on by "stop here" and C_k, U
+switched on by "continue", with a binary alpha_k = "core_k is active". A
+dormant core has output 0 and trivially satisfiable rows, so the chain grows by
+O(|T_k| + |C_k| + n + m) per step and stays exact.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .assembly import Affine, Builder, add_switchable
+from .context import HZContext, Tube, Value, at_step
+from .zonotope import Blocks, HybridZonotope, Vec, empty_set
+
+
+def _constraint_rows(ctx: HZContext, C: HybridZonotope) -> tuple:
+    """C's part of the coupling rows  A z + B u + c_sys = z'  (cached per set C)."""
+    key = id(C)
+    if key not in ctx.pre_cache:
+        U = ctx.input_box
+        AG = ctx.A @ C.Gc.dense()
+        BG = ctx.B @ U.Gc.dense()
+        cont = np.hstack([AG, BG])
+        r, k = np.nonzero(cont)
+        rb, kb = np.nonzero(ctx.A @ C.Gb.dense()) if C.ngb else (np.zeros(0, int),) * 2
+        ABb = ctx.A @ C.Gb.dense() if C.ngb else np.zeros((ctx.n, 0))
+        rhs = -ctx.A @ C.c - ctx.B @ U.c - ctx.c_sys
+        ctx.pre_cache[key] = ((r, k, cont[r, k]), (rb, kb, ABb[rb, kb]), rhs,
+                              C.Gc.coo(), C.Gb.coo(), U.ngc)
+        ctx.remember(C)
+    return ctx.pre_cache[key]
+
+
+def pre_step(ctx: HZContext, T: HybridZonotope, C: HybridZonotope) -> HybridZonotope:
+    """Pre(T; C) with T's and C's blocks shared, not copied."""
+    if T.known_empty or C.known_empty:
+        return empty_set(ctx.n)
+    (pr, pc, pv), (pbr, pbc, pbv), rhs, (gr, gc, gv), (gbr, gbc, gbv), nu = \
+        _constraint_rows(ctx, C)
+    n = ctx.n
+    ngc = T.ngc + C.ngc + nu
+    ngb = T.ngb + C.ngb
+    nc = T.nc + C.nc + n
+    tr, tc, tv = T.Gc.coo()
+    coupling = Blocks((n, ngc), leaf=(np.concatenate([tr, pr]), np.concatenate([tc, pc + T.ngc]),
+                                      np.concatenate([-tv, pv])))
+    parts_b = [(0, 0, T.Ab), (T.nc, T.ngb, C.Ab)]
+    if T.ngb or C.ngb:
+        br, bc, bv = T.Gb.coo()
+        parts_b.append((T.nc + C.nc, 0, Blocks((n, ngb), leaf=(
+            np.concatenate([br, pbr]), np.concatenate([bc, pbc + T.ngb]),
+            np.concatenate([-bv, pbv])))))
+    parts_c = [(0, 0, T.Ac), (T.nc, T.ngc, C.Ac), (T.nc + C.nc, 0, coupling)]
+    return HybridZonotope(
+        Blocks((n, ngc), leaf=(gr, gc + T.ngc, gv)), Blocks((n, ngb), leaf=(gbr, gbc + T.ngb, gbv)),
+        C.c, Blocks.stack((nc, ngc), parts_c), Blocks.stack((nc, ngb), parts_b),
+        Vec.stack([T.b, C.b, Vec.of(T.c + rhs)]))
+
+
+def _finish(ctx: HZContext, sets: list[HybridZonotope]) -> Value:
+    """A tube, or (tubes = false) only the set at k = 0 of this fresh horizon."""
+    return Tube(sets) if ctx.tubes else sets[0]
+
+
+def pre(ctx: HZContext, target: Value, strong: bool) -> Value:
+    """X: Sat_k = Pre(T_{k+1}; box); at k = N strong gives the empty set, weak the box."""
+    N = ctx.steps
+    last = empty_set(ctx.n) if strong else ctx.state_box
+    sets: list[HybridZonotope] = [last] * (N + 1)
+    static = None if isinstance(target, Tube) else pre_step(ctx, target, ctx.state_box)
+    for k in range(N):
+        sets[k] = static if static is not None else pre_step(ctx, at_step(target, k + 1),
+                                                              ctx.state_box)
+    return _finish(ctx, sets)
+
+
+def always_d(ctx: HZContext, constraint: Value) -> Value:
+    """G: Sat_N = C_N; Sat_k = C_k ∩ Pre(Sat_{k+1}) = Pre(Sat_{k+1}; C_k)."""
+    N = ctx.steps
+    sets: list[HybridZonotope] = [at_step(constraint, N)] * (N + 1)
+    for k in range(N - 1, -1, -1):
+        sets[k] = pre_step(ctx, sets[k + 1], at_step(constraint, k))
+    return _finish(ctx, sets)
+
+
+def _switch_on(core: HybridZonotope) -> HybridZonotope:
+    """The set a core stands for: the core with its activity binary fixed to 1."""
+    alpha = core.cache["alpha"]
+    nc, ngb = core.nc + 1, core.ngb
+    row = Blocks((1, ngb), leaf=(np.zeros(1, np.int64), np.array([alpha]), np.ones(1)))
+    return HybridZonotope(core.Gc, core.Gb, core.c, Blocks.stack((nc, core.ngc), [(0, 0, core.Ac)]),
+                          Blocks.stack((nc, ngb), [(0, 0, core.Ab), (core.nc, 0, row)]),
+                          Vec.stack([core.b, Vec.of(np.ones(1))]))
+
+
+def _until_core(ctx: HZContext, nxt: HybridZonotope | None, T: HybridZonotope,
+                C: HybridZonotope) -> HybridZonotope:
+    """core_k: active (alpha_k = 1) iff z is in T_k, or in C_k and steps into core_{k+1}."""
+    bld = Builder(ctx.n)
+    if nxt is None:
+        alpha = bld.new_bin(1)
+        out = add_switchable(bld, T, (0.0, ((alpha, 1.0),)))
+    else:
+        c0, b0 = bld.embed(nxt)
+        nxt_out = bld.output_of(nxt, c0, b0)
+        a_next = b0 + nxt.cache["alpha"]
+        alpha = bld.new_bin(1)
+        # stop here: lambda_T = a_k - a_{k+1}  ->  ell_T = alpha_k - alpha_{k+1} - 1
+        out_t = add_switchable(bld, T, (-1.0, ((alpha, 1.0), (a_next, -1.0))))
+        go_on = (0.0, ((a_next, 1.0),))
+        out_c = add_switchable(bld, C, go_on)
+        out_u = add_switchable(bld, ctx.input_box, go_on)
+        mono = bld.new_cont(1)         # alpha_k - alpha_{k+1} = 1 + sigma  (a_{k+1} <= a_k)
+        one = np.zeros(1, np.int64)
+        bld.rows((one, np.array([mono]), -np.ones(1)),
+                 (np.zeros(2, np.int64), np.array([alpha, a_next]), np.array([1.0, -1.0])),
+                 np.ones(1))
+        # A z_C + B u + c_sys (1 + alpha_{k+1})/2 - z_{k+1} = 0 (all parts vanish when dormant)
+        n = ctx.n
+        drift = Affine((np.zeros(0, np.int64),) * 2 + (np.zeros(0),),
+                       (np.arange(n), np.full(n, a_next), ctx.c_sys / 2.0), ctx.c_sys / 2.0)
+        lhs = out_c.scaled(ctx.A) + out_u.scaled(ctx.B) + drift + (-nxt_out)
+        bld.rows(lhs.gc, lhs.gb, -lhs.c)
+        out = out_t + out_c
+    core = bld.build(out)
+    core.cache["alpha"] = alpha
+    return core
+
+
+def until_d(ctx: HZContext, target: Value, constraint: Value) -> Value:
+    """U: Sat_N = T_N; Sat_k = T_k ∪ (C_k ∩ Pre(Sat_{k+1}))."""
+    N = ctx.steps
+    sets: list[HybridZonotope] = [at_step(target, N)] * (N + 1)
+    core = _until_core(ctx, None, at_step(target, N), at_step(constraint, N))
+    for k in range(N - 1, -1, -1):
+        core = _until_core(ctx, core, at_step(target, k), at_step(constraint, k))
+        sets[k] = _switch_on(core)
+    return _finish(ctx, sets)
