@@ -70,7 +70,8 @@ def affine_of(expr: ast.Expr) -> Affine:
     if isinstance(expr, ast.Var):
         if expr.role not in ("state", "time"):
             raise CompileError(f"a predicate cannot mention the {expr.role} `{expr.name}`",
-                               expr.span, hint="predicates are sets of states, possibly over time t")
+                               expr.span,
+                               hint="predicates are sets of states, possibly over time t")
         return Affine(((expr.name, 1.0),), 0.0)
     if isinstance(expr, ast.Neg):
         return affine_of(expr.operand).scaled(-1.0)

@@ -81,7 +81,10 @@ class _FormulaBuilder:
             attrs = (("strong", True),) if node.op == "X" else ()
             return b.emit(UNARY[node.op], tuple(kids), attrs, span)
         if isinstance(node, ast.Binary):
-            return b.emit(BINARY[node.op], tuple(kids), (), span)
+            # the operator token: `(F p) U q` is blamed at its U, not at its `(`
+            op_span = getattr(node, "op_span", None)
+            return b.emit(BINARY[node.op], tuple(kids), (), op_span if op_span and op_span.line
+                          else span)
         if isinstance(node, ast.SetLiteral):
             return kids[0]
         if isinstance(node, ast.TrueF):

@@ -79,15 +79,18 @@ def _rejection(program: Program, block: SpecBlock, reasons: dict[Value, str],
                ctx: TypingContext) -> CompileError:
     chain = _chain(program, block.root)
     origin = chain[-1]
-    notes = [f"{format_instr(i)}    <- {reasons[i.result]}" for i in chain]
-    notes.reverse()  # from the origin up to the root, as the types arose
+    defs = program.defs
+    notes = [f"because {reasons[origin.result]}"]
+    notes += [f"input {format_instr(defs[v])}" for v in dict.fromkeys(origin.operands)]
+    # the chain of types from the origin up to the root, as they arose
+    notes += [f"then {format_instr(i)}: {reasons[i.result]}" for i in reversed(chain[:-1])]
     if block.root.type.approx is Approx.OVER:
         notes.append(f"the root {block.root} must be exact or under to certify the spec")
         hint = "pass --allow-over to accept an over-approximation that does not certify the spec"
     else:
         hint = "rewrite the spec (see DESIGN.md §5) or choose another backend"
-    message = (f"spec `{block.name}` is rejected for {ctx.backend}: {origin.op} {origin.result}"
-               f" is {origin.result.type}: {reasons[origin.result]}")
+    message = (f"spec `{block.name}` is rejected for {ctx.backend}:"
+               f" {format_instr(origin)} is not a certificate")
     span = origin.span if origin.span.line else block.span
     return CompileError(message, span, hint=hint, notes=tuple(notes))
 

@@ -110,7 +110,7 @@ def _reach(ops, attrs, ctx):
     if target.temporal and ctx.disturbance:
         return join(both, U), (f"the target {target.name} is temporal under a disturbance:"
                                " the controller cannot hedge between its branches (under)")
-    return both, "static constraint: join of target and constraint"
+    return both, f"static constraint: join of target and constraint ({both})"
 
 
 def _invariant(ops, attrs, ctx):
@@ -118,12 +118,12 @@ def _invariant(ops, attrs, ctx):
     if c.temporal and not c.final_forcing:
         return join(c.approx, O), (f"the constraint {c.name} is temporal and not final-forcing:"
                                    " the trace can keep postponing it, so the set is over")
-    why = "final-forcing constraint" if c.temporal else "static constraint"
-    return c.approx, f"{why}: the constraint's direction"
+    why = "final-forcing" if c.temporal else "static"
+    return c.approx, f"the constraint {c.name} is {why}: the set has its direction ({c.approx})"
 
 
 def _pre(ops, attrs, ctx):
-    return ops[0].approx, "predecessor: the target's direction"
+    return ops[0].approx, f"predecessor: the target's direction ({ops[0].approx})"
 
 
 def _fresh_pre(attrs: dict) -> Approx:

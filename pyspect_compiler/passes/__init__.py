@@ -42,4 +42,5 @@ def run_pipeline(program: Program, pipeline: str = DEFAULT_PIPELINE,
     return program
 
 
-__all__ = ["DEFAULT_PIPELINE", "default_pipeline", "REGISTRY", "parse_pipeline", "register", "run_pipeline"]
+__all__ = ["DEFAULT_PIPELINE", "REGISTRY", "default_pipeline", "parse_pipeline", "register",
+           "run_pipeline"]

@@ -1,0 +1,63 @@
+"""What the HZ (hybrid zonotope) backend computes, and how exactly (DESIGN.md §5, §6).
+
+Discrete time: pre, until_d and always_d are exact with exact (or no)
+reduction, under with `reduction = under`. The set algebra is exact. With
+`tubes = false` every temporal op is computed over a fresh horizon (one set,
+as pyspect does), which the checker accounts for. No continuous-time reach or
+rci, and no disturbances for now.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import Any
+
+from ...diagnostics import CompileError
+from ...frontend.ast import System
+from ..base import (
+    EXACT,
+    SET_ALGEBRA,
+    UNDER,
+    Direction,
+    SystemProblem,
+    Unsupported,
+    logic_level_unsupported,
+)
+
+REDUCTIONS = {"exact": EXACT, "none": EXACT, "under": UNDER}
+CONTINUOUS = ("hz works in discrete time; {op} is a continuous-time op (logic ltl_ct):"
+              " use the hj backend, or logic ltl")
+
+
+class HZBackend:
+    name = "hz"
+    default_logic = "ltl"
+
+    def capabilities(self, options: Mapping[str, Any]) -> dict[str, Direction]:
+        reduction = options.get("reduction", "exact")
+        if reduction not in REDUCTIONS:
+            raise CompileError(f"unknown hz reduction '{reduction}'",
+                               hint="reduction must be one of " + ", ".join(REDUCTIONS))
+        direction = REDUCTIONS[reduction]
+        table: dict[str, Direction] = {op: EXACT for op in SET_ALGEBRA}
+        table.update(pre=direction, until_d=direction, always_d=direction)
+        for op in ("reach", "rci"):
+            table[op] = Unsupported(CONTINUOUS.format(op=op))
+        logic_level_unsupported(table, self.name)
+        return table
+
+    def tubes(self, options: Mapping[str, Any]) -> bool:
+        value = options.get("tubes", True)
+        return value if isinstance(value, bool) else str(value).lower() == "true"
+
+    def system_problem(self, system: System | None) -> SystemProblem | None:
+        if system is None or not system.disturbances:
+            return None
+        d = system.disturbances[0]
+        return SystemProblem(
+            f"the hz backend does not support disturbances yet (system `{system.name}`"
+            f" declares disturbance `{d.name}`)", d.span,
+            "use the hj backend, or remove the disturbance")
+
+
+BACKEND = HZBackend()

@@ -1,0 +1,141 @@
+"""The compiler's Python API: spec text (or a resolved SpecFile) -> a checked program.
+
+    compiled = compile_spec("specs/double_integrator.spec", backend="hz")
+    print(compiled.text())               # the typed IR
+    compiled.accepted["recur"]           # (True, ())
+
+Stages: `parsed` (logic level, straight from the AST), `lowered` (after the
+pass pipeline; types under the ideal backend, where every op is exact) and
+`checked` (types under the chosen backend: what `.ir` holds).
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import json
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from typing import Any
+
+from .backends.base import get_backend, typing_context
+from .backends.options import apply_overrides, backend_options
+from .diagnostics import CompileError
+from .frontend import parse
+from .frontend.ast import SpecFile
+from .ir.build import build_program
+from .ir.checker import Verdict, check
+from .ir.core import Program, Value
+from .ir.printer import format_program
+from .ir.types import SetType
+from .passes import default_pipeline, run_pipeline
+
+STAGES = ("parsed", "lowered", "checked")
+
+
+@dataclass(frozen=True)
+class Compiled:
+    spec_file: SpecFile
+    backend: str
+    options: Mapping[str, Any]
+    logic: str
+    stages: Mapping[str, Program]
+    verdicts: Mapping[str, Verdict] = field(default_factory=dict)
+
+    @property
+    def ir(self) -> Program:
+        return self.stages["checked"]
+
+    def text(self, stage: str = "checked") -> str:
+        return format_program(self.stages[stage])
+
+    @property
+    def roots(self) -> dict[str, tuple[Value, SetType]]:
+        return {b.name: (b.root, b.root.type) for b in self.ir.blocks}
+
+    @property
+    def accepted(self) -> dict[str, tuple[bool, tuple[str, ...]]]:
+        return {name: (v.accepted, v.reasons) for name, v in self.verdicts.items()}
+
+    def run(self, **kwargs: Any) -> Any:
+        """Realize the accepted specs with the backend's runtime (`backends/<name>/run.py`)."""
+        rejected = [v.error for v in self.verdicts.values() if not v.accepted]
+        if rejected:
+            raise rejected[0]
+        try:
+            module = importlib.import_module(f".backends.{self.backend}.run", __package__)
+        except ModuleNotFoundError as err:
+            if err.name != f"{__package__}.backends.{self.backend}.run":
+                raise
+            raise CompileError(f"the {self.backend} backend cannot run programs in this build",
+                               self.spec_file.span, hint="use `pyspect check` or `pyspect ir`"
+                               ) from None
+        return module.run_compiled(self, **kwargs)
+
+
+def compile_spec(source: str | SpecFile, backend: str = "hj", spec: str | None = None,
+                 options: Mapping[str, Any] | None = None, allow_over: bool = False,
+                 passes: str | None = None, verify_each: bool = False) -> Compiled:
+    """Parse (when given text or a path), lower and type-check for `backend`.
+
+    `options` override the spec's backend block (e.g. {"tubes": False});
+    `passes` replaces the default pipeline; `spec` compiles one spec only.
+    """
+    spec_file = source if isinstance(source, SpecFile) else parse(source)
+    if options:
+        spec_file = apply_overrides(spec_file, [f"{backend}.{k}={_option_text(v)}"
+                                                for k, v in options.items()])
+    impl = get_backend(backend)
+    opts = backend_options(spec_file, backend)
+    logic = spec_file.logic or impl.default_logic
+    parsed = build_program(spec_file, backend, logic, spec)
+    lowered = run_pipeline(parsed, passes or default_pipeline(logic), verify_each)
+    checked, verdicts = check(lowered, typing_context(impl, opts, spec_file.system), allow_over)
+    problem = impl.system_problem(spec_file.system)
+    if problem is not None:
+        error = CompileError(problem.message, problem.span, hint=problem.hint)
+        verdicts = {n: Verdict(n, v.root, False, error) for n, v in verdicts.items()}
+    stages = {"parsed": parsed, "lowered": lowered, "checked": checked}
+    return Compiled(spec_file, backend, opts, logic, stages, verdicts)
+
+
+def _option_text(value: Any) -> str:
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, tuple | list):
+        return ",".join(str(v) for v in value)
+    return str(value)
+
+
+def check_with_backend(spec_file: SpecFile, args: argparse.Namespace) -> int:
+    """`pyspect check FILE --backend B`: verdict and root type per spec; 2 if any is rejected.
+
+    `spec_file` comes with the --set overrides applied (commands/check.py does that).
+    """
+    compiled = compile_spec(spec_file, args.backend, allow_over=args.allow_over)
+    if getattr(args, "json", False):
+        print(json.dumps([_verdict_json(compiled, v) for v in compiled.verdicts.values()],
+                         indent=2))
+    else:
+        for v in compiled.verdicts.values():
+            print(_verdict_line(compiled, v))
+            if v.error is not None:
+                print(v.error.render())
+            elif v.warning:
+                print(f"warning: {v.warning}")
+    return 0 if all(v.accepted for v in compiled.verdicts.values()) else 2
+
+
+def _verdict_line(compiled: Compiled, v: Verdict) -> str:
+    word = "accepted" if v.accepted else "rejected"
+    return f"{v.spec}: {word} on {compiled.backend} (logic {compiled.logic}): {v.root.type}"
+
+
+def _verdict_json(compiled: Compiled, v: Verdict) -> dict[str, Any]:
+    out = {"spec": v.spec, "backend": compiled.backend, "logic": compiled.logic,
+           "accepted": v.accepted, "type": str(v.root.type),
+           "approx": str(v.root.type.approx), "kind": v.root.type.kind,
+           "reasons": list(v.reasons)}
+    if v.error is not None:
+        out["location"] = v.error.span.location()
+    return out
