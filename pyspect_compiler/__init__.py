@@ -3,4 +3,13 @@
 from .diagnostics import CompileError, Span
 from .frontend import parse, parse_formula
 
-__all__ = ["CompileError", "Span", "parse", "parse_formula"]
+
+def __getattr__(name: str):
+    # compile_spec pulls in the whole pipeline: import it on first use only
+    if name in ("compile_spec", "Compiled"):
+        from . import compiler
+        return getattr(compiler, name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+__all__ = ["CompileError", "Compiled", "Span", "compile_spec", "parse", "parse_formula"]

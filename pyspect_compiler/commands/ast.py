@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import argparse
 
-from ..frontend import parse
+from ..frontend import parse_file
 from ..frontend.dump import dump_ast
 
 
@@ -17,5 +17,5 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    print(dump_ast(parse(args.file)), end="")
+    print(dump_ast(parse_file(args.file)), end="")
     return 0

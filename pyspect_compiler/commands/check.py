@@ -12,7 +12,7 @@ import json
 
 from ..backends.options import BACKENDS, apply_overrides, backend_options
 from ..diagnostics import CompileError
-from ..frontend import parse
+from ..frontend import parse_file
 from ..frontend.ast import SpecFile, VarDecl
 from ..frontend.printer import format_formula, format_value
 
@@ -35,7 +35,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    spec_file = apply_overrides(parse(args.file), args.overrides)
+    spec_file = apply_overrides(parse_file(args.file), args.overrides)
     if args.backend:
         return backend_check(spec_file, args)
     summary = summarize(spec_file)

@@ -13,7 +13,7 @@ from .resolve import predicate_scope, resolve_file
 from .syntax import parse_tree
 from .transform import to_ast
 
-__all__ = ["ast", "parse", "parse_formula", "parse_text", "read_spec"]
+__all__ = ["ast", "parse", "parse_file", "parse_formula", "parse_text", "read_spec"]
 
 
 def read_spec(path: str | os.PathLike) -> str:
@@ -38,6 +38,11 @@ def parse(text_or_path: str | os.PathLike, filename: str | None = None) -> ast.S
         path = os.fspath(text_or_path)
         return parse_text(read_spec(path), filename or path)
     return parse_text(text_or_path, filename or "<string>")
+
+
+def parse_file(path: str | os.PathLike) -> ast.SpecFile:
+    """The resolved SpecFile of the file at `path` (the CLI's entry: a path is never text)."""
+    return parse_text(read_spec(path), os.fspath(path))
 
 
 def parse_text(text: str, filename: str) -> ast.SpecFile:

@@ -296,6 +296,6 @@ def to_ast(tree: Tree, file: str, source: str) -> object:
     try:
         return ToAst(file, source).transform(tree)
     except VisitError as err:
-        if isinstance(err.orig_exc, CompileError):
+        if isinstance(err.orig_exc, CompileError | RecursionError):
             raise err.orig_exc from None
         raise
