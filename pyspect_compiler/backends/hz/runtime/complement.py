@@ -100,8 +100,8 @@ def _cz_complement(G: np.ndarray, c: np.ndarray, A: np.ndarray, b: np.ndarray,
     center = P[:, :n] @ ((lo + hi) / 2 - c) + P[:, n:] @ b
     radius = np.abs(P[:, :n]) @ ((hi - lo) / 2)
     T = float(np.max(np.abs(center) + radius)) * (1 + 1e-9) + 1e-12
-    if T <= 1.0:
-        return empty_set(n)                       # X is inside Z
+    if T <= 1.0 + 1e-7:
+        return empty_set(n)                       # X is inside Z (up to its boundary)
     return intersection(_kkt_set(G, c, A, b, M, T), X)
 
 
