@@ -19,7 +19,7 @@ prop home = x in [-1, 1] & v in [-0.5, 0.5];
 
 spec two_steps = safe & X (safe & X home);   // home in exactly two steps, safe on the way
 spec park      = safe U home;                // reach home while staying safe
-spec hold      = G (home -> X home);         // whenever home, able to stay home next step
+spec settle    = safe U (home & X home);     // reach home safely, still home one step later
 
 horizon 20;                                  // steps
 
