@@ -10,6 +10,7 @@ The result is always a tube (one array per time sample, increasing time).
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
+from functools import reduce
 
 import jax.numpy as jnp
 from jax import lax
@@ -24,7 +25,7 @@ def is_tube(ctx, value) -> bool:
 
 def reach(ctx, target, constraint):
     """Sat_t(constraint U target): min with the target after every step (the reach tube)."""
-    target, constraint = ctx.cast(target), ctx.cast(constraint)
+    target, constraint = ctx.cast(target), within_box(ctx, constraint)
     final = target[-1] if is_tube(ctx, target) else target
 
     def impose(v, c, g):
@@ -35,9 +36,25 @@ def reach(ctx, target, constraint):
 
 def rci(ctx, constraint):
     """Sat_t(G constraint): the viability tube, max with the constraint after every step."""
-    constraint = ctx.cast(constraint)
+    constraint = within_box(ctx, constraint)
     final = constraint[-1] if is_tube(ctx, constraint) else constraint
     return _backward(ctx, final, jnp.maximum, [constraint])
+
+
+def within_box(ctx, constraint):
+    """The constraint intersected with the state box's signed distance (zero on its faces).
+
+    On the grid the box changes no sign, but it shapes V into a Lipschitz wall
+    toward each face, so that the scheme sees a trajectory pushed across a face
+    lose the set, as the state constraint says (ghost cells continue the wall).
+    """
+    grid, zs = ctx.grid, ctx.mesh()
+    walls = [jnp.abs(zs[i] - (grid.lo[i] + grid.hi[i]) / 2) - (grid.hi[i] - grid.lo[i]) / 2
+             for i in range(grid.ndim) if not grid.periodic[i]]
+    constraint = ctx.cast(constraint)
+    if not walls:
+        return constraint
+    return jnp.maximum(constraint, ctx.cast(reduce(jnp.maximum, walls)))
 
 
 def spatial_rhs(ctx) -> Callable:

@@ -1,0 +1,55 @@
+"""hj_reachability as an oracle (tests only): the same problems on its solver."""
+
+from __future__ import annotations
+
+import hj_reachability as hj
+import jax.numpy as jnp
+import numpy as np
+
+# our accuracy -> hj_reachability's preset (same spatial scheme and TVD-RK order)
+PRESETS = {"first": "low", "eno2": "medium", "weno3": "high", "weno5": "very_high"}
+INTEGRATOR = {"first": "rk1", "eno2": "rk2", "weno3": "rk3", "weno5": "rk3"}
+
+
+class DoubleIntegrator(hj.ControlAndDisturbanceAffineDynamics):
+    def __init__(self, a_max: float = 1.0):
+        box = hj.sets.Box(jnp.array([-a_max]), jnp.array([a_max]))
+        none = hj.sets.Box(jnp.zeros(1), jnp.zeros(1))
+        super().__init__("min", "max", box, none)
+
+    def open_loop_dynamics(self, state, time):
+        return jnp.array([state[1], 0.0])
+
+    def control_jacobian(self, state, time):
+        return jnp.array([[0.0], [1.0]])
+
+    def disturbance_jacobian(self, state, time):
+        return jnp.zeros((2, 1))
+
+
+def grid(lo, hi, shape) -> hj.Grid:
+    return hj.Grid.from_lattice_parameters_and_boundary_conditions(
+        hj.sets.Box(np.asarray(lo, dtype=float), np.asarray(hi, dtype=float)), tuple(shape))
+
+
+def solve_backward(hj_grid, accuracy: str, horizon: float, samples: int, initial, post):
+    """Values at t = 0, dt, ..., T (our time order) of the backward solve from T.
+
+    post(time_to_go, v) is applied after every step; hj_reachability's own
+    time runs 0 .. -T, so its t is minus the time to go.
+    """
+    settings = hj.SolverSettings.with_accuracy(
+        PRESETS[accuracy], value_postprocessor=lambda t, v: post(-t, v))
+    times = np.linspace(0.0, -horizon, samples)
+    values = hj.solve(settings, DoubleIntegrator(), hj_grid, times, initial, progress_bar=False)
+    return np.asarray(values)[::-1]
+
+
+def interpolate_tube(tube, horizon: float, time_to_go):
+    """A (samples, *grid) tube in our time order, read at a traced time to go."""
+    samples = tube.shape[0]
+    position = jnp.clip((horizon - time_to_go) / horizon * (samples - 1), 0, samples - 1)
+    k = jnp.clip(jnp.floor(position).astype(int), 0, samples - 2)
+    w = position - k
+    tube = jnp.asarray(tube)
+    return (1 - w) * tube[k] + w * tube[k + 1]
