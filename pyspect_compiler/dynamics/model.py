@@ -72,3 +72,19 @@ class LinearSystem:
     @property
     def n(self) -> int:
         return len(self.state_names)
+
+
+def on_grid(zs: Sequence, entries: list) -> list:
+    """Broadcast every entry (possibly nested one level) to the common shape of the states.
+
+    Generated dynamics return constants such as a gain of 1 next to grid
+    arrays; the runtime indexes grid shapes, so constants are broadcast here.
+    """
+    import jax.numpy as jnp
+
+    shape = jnp.broadcast_shapes(*(jnp.shape(z) for z in zs)) if zs else ()
+
+    def fill(e):
+        return [fill(x) for x in e] if isinstance(e, list) else jnp.broadcast_to(e, shape)
+
+    return [fill(e) for e in entries]

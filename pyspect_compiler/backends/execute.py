@@ -1,0 +1,62 @@
+"""Emit and realize a compiled spec file: the one path shared by the API, the CLI
+and the standalone module (which is the very text this file executes)."""
+
+from __future__ import annotations
+
+import importlib
+import time
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Any
+
+from ..diagnostics import CompileError
+from .codegen import emit_module, load_module
+
+
+def accepted_specs(compiled: Any, specs: Sequence[str] | None = None) -> list[str]:
+    """The requested specs (all by default), in file order; CompileError for a rejected one."""
+    names = list(specs) if specs else [b.name for b in compiled.ir.blocks]
+    for name in names:
+        verdict = compiled.verdicts.get(name)
+        if verdict is None:
+            raise CompileError(f"no spec named {name!r}", compiled.spec_file.span,
+                               hint="specs in this file: "
+                                    + ", ".join(b.name for b in compiled.ir.blocks))
+        if not verdict.accepted:
+            raise verdict.error
+    return names
+
+
+def emit(compiled: Any, specs: Sequence[str] | None = None) -> str:
+    """The generated Python module for the given (accepted) specs."""
+    names = accepted_specs(compiled, specs)
+    spec_file = compiled.spec_file
+    if spec_file.system is None:
+        raise CompileError("a program needs a system block", spec_file.span,
+                           hint="declare `system NAME { state ...; x' = ...; }`")
+    if spec_file.horizon is None:
+        raise CompileError("a program needs a horizon", spec_file.span,
+                           hint="add `horizon T;` (seconds, or steps for a discrete system)")
+    backend = importlib.import_module(f".{compiled.backend}.codegen", __package__)
+    prelude = backend.prelude(spec_file.system, spec_file.horizon, compiled.options)
+    return emit_module(compiled.ir, names, spec_file.path, compiled.backend, prelude)
+
+
+@dataclass
+class Realized:
+    """The results of one realization, with how long each stage took."""
+
+    results: dict[str, Any]
+    emit_s: float
+    realize_s: float
+    source: str
+
+
+def run_compiled(compiled: Any, specs: Sequence[str] | None = None) -> Realized:
+    """Generate the module, load it, realize it; spec name -> backend result."""
+    start = time.perf_counter()
+    source = emit(compiled, specs)
+    module = load_module(source, f"pyspect_{compiled.backend}_program")
+    emitted = time.perf_counter()
+    results = module.realize()
+    return Realized(dict(results), emitted - start, time.perf_counter() - emitted, source)

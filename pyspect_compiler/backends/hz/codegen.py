@@ -1,0 +1,53 @@
+"""The hz prelude of a generated module: (A, B, c) as literals, the options.
+
+A continuous system is discretized by zero-order hold over `dt` at compile
+time, so the module carries the matrices it actually steps with.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import Any
+
+import numpy as np
+
+from ...dynamics.linear import linear_system
+from ...frontend.ast import System
+from ..codegen import literal
+
+RUNTIME_OPTIONS = ("tubes", "reduction")
+
+
+def _array(a: np.ndarray) -> str:
+    return f"np.array({np.asarray(a, dtype=float).tolist()!r}, dtype=float)"
+
+
+def prelude(system: System, horizon: float, options: Mapping[str, Any]) -> str:
+    dt = float(options.get("dt", 1.0)) if system.time == "continuous" else 1.0
+    lin = linear_system(system, dt)
+    opts = ", ".join(f"{k}={literal(options[k])}" for k in RUNTIME_OPTIONS if k in options)
+    how = ("zero-order hold of the continuous dynamics over dt"
+           if system.time == "continuous" else "the discrete dynamics as written")
+    return f'''import numpy as np
+
+from pyspect_compiler.backends.hz import runtime as rt
+from pyspect_compiler.dynamics.model import LinearSystem
+
+# system {system.name}: z+ = A z + B u + c, {how}
+SYSTEM = LinearSystem(
+    state_names={literal(lin.state_names)}, input_names={literal(lin.input_names)},
+    A={_array(lin.A)},
+    B={_array(lin.B)},
+    c={_array(lin.c)},
+    state_lo={_array(lin.state_lo)}, state_hi={_array(lin.state_hi)},
+    u_lo={_array(lin.u_lo)}, u_hi={_array(lin.u_hi)}, dt={lin.dt!r})
+
+
+def CONTEXT():
+    return rt.HZContext(SYSTEM, horizon={float(horizon)!r}, {opts})
+
+
+def summary(result):
+    n_gc, n_gb, n_c = result.sizes()
+    return f"{{n_gc}} continuous generators, {{n_gb}} binary generators, {{n_c}} constraints"
+'''

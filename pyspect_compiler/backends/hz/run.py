@@ -1,0 +1,3 @@
+from ..execute import run_compiled
+
+__all__ = ["run_compiled"]

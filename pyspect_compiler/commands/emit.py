@@ -1,0 +1,41 @@
+"""`pyspect emit FILE --backend B -o prog.py`: the generated, standalone program."""
+
+from __future__ import annotations
+
+import argparse
+import pathlib
+import sys
+
+from ..backends.execute import emit
+from ..backends.options import BACKENDS, apply_overrides
+from ..compiler import compile_spec
+from ..frontend import parse_file
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    parser = subparsers.add_parser(
+        "emit", help="write the generated reachability program",
+        description="Compile FILE for a backend and write the generated Python module "
+                    "(run it with `python prog.py --out result.npz`).")
+    parser.add_argument("file", metavar="FILE", help="the .spec file")
+    parser.add_argument("--backend", choices=BACKENDS, required=True)
+    parser.add_argument("--spec", action="append", metavar="NAME",
+                        help="emit only this spec (repeatable); default: every spec")
+    parser.add_argument("--set", dest="overrides", action="append", default=[], metavar="K=V",
+                        help="override a backend option, e.g. --set hj.grid=181,181")
+    parser.add_argument("--allow-over", action="store_true",
+                        help="accept specs whose result is only an over-approximation")
+    parser.add_argument("-o", "--output", metavar="PATH", help="write here instead of stdout")
+    parser.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    spec_file = apply_overrides(parse_file(args.file), args.overrides)
+    compiled = compile_spec(spec_file, args.backend, allow_over=args.allow_over)
+    source = emit(compiled, args.spec)
+    if args.output:
+        pathlib.Path(args.output).write_text(source)
+        print(f"wrote {args.output}", file=sys.stderr)
+    else:
+        sys.stdout.write(source)
+    return 0

@@ -1,0 +1,173 @@
+"""`pyspect run FILE --backend B`: compile, realize and report each spec.
+
+Per spec: accepted and root type, compile and realize time, the set's size
+(hj: fraction of grid points inside at t=0; hz: generators, binaries,
+constraints), membership of `--at`, a boundary warning; `--save`, `--plot`,
+`--json`. The specs of one file are realized together (shared work), so
+`realize_s` is the time of that one realization.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import pathlib
+import resource
+import sys
+import time
+from typing import Any
+
+from ..backends.execute import run_compiled
+from ..backends.options import BACKENDS, apply_overrides
+from ..compiler import Compiled, compile_spec
+from ..diagnostics import CompileError, Span
+from ..frontend import parse_file
+
+
+def add_common(parser: argparse.ArgumentParser) -> None:
+    """Flags shared by `run` and `compare`."""
+    parser.add_argument("file", metavar="FILE", help="the .spec file")
+    parser.add_argument("--spec", action="append", metavar="NAME",
+                        help="run only this spec (repeatable); default: every spec")
+    parser.add_argument("--set", dest="overrides", action="append", default=[], metavar="K=V",
+                        help="override a backend option, e.g. --set hj.grid=181,181")
+    parser.add_argument("--allow-over", action="store_true",
+                        help="accept specs whose result is only an over-approximation")
+    parser.add_argument("--at", metavar="STATE", help="test membership at t=0, e.g. x=0,v=0")
+    parser.add_argument("--plot", metavar="PNG", help="plot the set(s) to this file")
+    parser.add_argument("--slice", metavar="STATE",
+                        help="fix the states not plotted, e.g. theta=0,v=16")
+    parser.add_argument("--json", action="store_true", help="print one JSON object per spec")
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    parser = subparsers.add_parser(
+        "run", help="compile and realize the specs of a file",
+        description="Compile FILE for a backend, realize every accepted spec and report it.")
+    add_common(parser)
+    parser.add_argument("--backend", choices=BACKENDS, required=True)
+    parser.add_argument("--save", metavar="NPZ",
+                        help="save the set (.npz); several specs: NPZ_<spec>.npz")
+    parser.add_argument("--fraction", action="store_true",
+                        help="hz: also compute the fraction of a grid inside (one LP a point)")
+    parser.set_defaults(func=run)
+
+
+def parse_state(text: str, names: tuple[str, ...], flag: str = "--at") -> dict[str, float]:
+    """`x=0,v=2` -> {"x": 0.0, "v": 2.0}; every name must be given, each once."""
+    span = Span(f"<{flag}>", 1, 1, 1, len(text) + 1, source=text)
+    out: dict[str, float] = {}
+    for part in text.split(","):
+        key, eq, value = part.partition("=")
+        key = key.strip()
+        try:
+            number = float(value)
+        except ValueError:
+            number = None
+        if not eq or key not in names or number is None or key in out:
+            raise CompileError(f"bad {flag} entry {part.strip()!r}", span,
+                               hint=f"write NAME=NUMBER for each of {', '.join(names)}")
+        out[key] = number
+    return out
+
+
+def compile_for(args: argparse.Namespace, backend: str) -> tuple[Compiled, float]:
+    start = time.perf_counter()
+    spec_file = apply_overrides(parse_file(args.file), args.overrides)
+    compiled = compile_spec(spec_file, backend, allow_over=args.allow_over)
+    return compiled, time.perf_counter() - start
+
+
+def requested(compiled: Compiled, args: argparse.Namespace) -> list[str]:
+    names = [b.name for b in compiled.ir.blocks]
+    for name in args.spec or ():
+        if name not in names:
+            raise CompileError(f"no spec named {name!r}", compiled.spec_file.span,
+                               hint=f"specs in this file: {', '.join(names)}")
+    return list(args.spec) if args.spec else names
+
+
+def peak_memory_mb() -> float:
+    """Peak resident memory of this process (Linux reports KiB)."""
+    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
+
+
+def report(compiled: Compiled, name: str, result: Any, timing: dict, args) -> dict:
+    """One spec's report as a JSON-able dict (result None: rejected)."""
+    verdict = compiled.verdicts[name]
+    out: dict[str, Any] = {"spec": name, "backend": compiled.backend,
+                           "accepted": verdict.accepted, "approx": str(verdict.root.type.approx),
+                           "type": str(verdict.root.type), **timing,
+                           "fraction": None, "contains": None}
+    if result is None:
+        out["error"] = verdict.error.render() if verdict.error else "rejected"
+        return out
+    if compiled.backend == "hj":
+        out["fraction"] = result.fraction()
+        out["touches_boundary"] = bool(result.touches_boundary())
+    else:
+        out["n_gc"], out["n_gb"], out["n_c"] = (int(n) for n in result.sizes())
+        if getattr(args, "fraction", False):
+            out["fraction"] = result.fraction(_grid_for_fraction(compiled))
+    if args.at:
+        state = parse_state(args.at, tuple(s.name for s in compiled.spec_file.system.states))
+        out["contains"] = bool(result.contains(state))
+    return out
+
+
+def _grid_for_fraction(compiled: Compiled) -> tuple[int, ...]:
+    """hz fractions are counted on the hj grid of the same file, so the two compare."""
+    from ..backends.options import backend_options
+
+    return tuple(backend_options(compiled.spec_file, "hj")["grid"])
+
+
+def print_report(r: dict) -> None:
+    if not r["accepted"]:
+        print(f"{r['spec']}: rejected on {r['backend']}")
+        print(r["error"])
+        return
+    print(f"{r['spec']}: accepted on {r['backend']} as {r['type']}")
+    print(f"  compile {r['compile_s']:.3f} s, realize {r['realize_s']:.3f} s,"
+          f" peak memory {r['peak_mem_mb']:.0f} MB")
+    if "n_gc" in r:
+        print(f"  size: {r['n_gc']} continuous generators, {r['n_gb']} binary generators,"
+              f" {r['n_c']} constraints")
+    if r["fraction"] is not None:
+        print(f"  fraction of grid points inside at t=0: {r['fraction']:.4f}")
+    if r["contains"] is not None:
+        print(f"  at {r['at']}: {'inside' if r['contains'] else 'outside'}")
+    if r.get("touches_boundary"):
+        print("  warning: the set touches the grid boundary; values there are extrapolated",
+              file=sys.stderr)
+
+
+def save_path(base: str, name: str, several: bool) -> pathlib.Path:
+    out = pathlib.Path(base)
+    return out.with_name(f"{out.stem}_{name}{out.suffix}") if several else out
+
+
+def run(args: argparse.Namespace) -> int:
+    compiled, compile_s = compile_for(args, args.backend)
+    names = requested(compiled, args)
+    accepted = [n for n in names if compiled.verdicts[n].accepted]
+    realized = run_compiled(compiled, accepted) if accepted else None
+    timing = {"compile_s": compile_s + (realized.emit_s if realized else 0.0),
+              "realize_s": realized.realize_s if realized else 0.0,
+              "peak_mem_mb": peak_memory_mb()}
+    reports = []
+    for name in names:
+        result = realized.results.get(name) if realized and name in accepted else None
+        r = report(compiled, name, result, timing, args)
+        r["at"] = args.at
+        reports.append(r)
+        if args.save and result is not None:
+            result.save(str(save_path(args.save, name, len(accepted) > 1)))
+    for r in reports:
+        print(json.dumps(r)) if args.json else print_report(r)
+    if args.plot and realized:
+        from ..plot import plot_results
+
+        plot_results({compiled.backend: realized.results}, compiled.spec_file, args.plot,
+                     slice_text=args.slice)
+    return 0 if len(accepted) == len(names) else 2
