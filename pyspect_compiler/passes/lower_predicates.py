@@ -36,7 +36,7 @@ def lower_predicates(program: Program) -> Program:
             if outer is not None:
                 return outer
         if instr.op in ("intersect", "union"):
-            return make_nary(b, instr.op, list(operands), instr.span)  # flattens what we made
+            return make_nary(b, instr.op, list(operands), instr.span, splice=True)
         return copy(b, instr, operands)
 
     return rebuild(program, rewrite)

@@ -39,7 +39,7 @@ class Negator:
             kids = [k for k in _negated_operands(instr) if k not in self.memo]
             if not ready and kids:
                 stack.append((v, True))
-                stack.extend((k, False) for k in kids)
+                stack.extend((k, False) for k in reversed(kids))
                 continue
             self.memo[v] = self._negation(instr)
         return self.memo[value]

@@ -15,6 +15,8 @@ and a disjunction of reaches stays final-forcing.
 Linear time: a nested `&` used only by its parent `&` is not emitted; its
 operands are spliced into the parent's list once, when the outermost `&` of
 the nest is emitted (an iterative walk), so chains of any depth cost O(n).
+A nested `&` with several uses stays one value (splicing it into every user
+would copy it each time), except inside a merge, which flattens one level.
 """
 
 from __future__ import annotations
@@ -64,12 +66,17 @@ def _flatten(items: tuple) -> list[Value]:
     return out
 
 
-def make_nary(b: Builder, op: str, operands: list[Value], span) -> Value:
-    """The simplest value equal to `op(operands)`."""
+def make_nary(b: Builder, op: str, operands: list[Value], span, splice: bool = False) -> Value:
+    """The simplest value equal to `op(operands)`.
+
+    `splice` also flattens operands that are already `op` values of the new
+    program, one level (the merges and predicate lowering build those); the
+    main path does not, so a shared nested `&` stays one value, used twice.
+    """
     flat: list[Value] = []
     for v in operands:
         inner = b.defn(v)
-        flat.extend(inner.operands if inner.op == op else (v,))
+        flat.extend(inner.operands if splice and inner.op == op else (v,))
     seen: dict[Value, None] = {}
     for v in flat:
         top = b.defn(v).op
@@ -117,7 +124,7 @@ def _merge_key(instr: Instr, op: str) -> tuple | None:
 def _merged(b: Builder, op: str, key: tuple, group: list[Value], span) -> Value:
     defs = [b.defn(v) for v in group]
     if key[0] == "tl.until":
-        rights = make_nary(b, op, [d.operands[1] for d in defs], span)
+        rights = make_nary(b, op, [d.operands[1] for d in defs], span, splice=True)
         return b.emit("tl.until", (key[1], rights), (), defs[0].span)
-    inner = make_nary(b, op, [d.operands[0] for d in defs], span)
+    inner = make_nary(b, op, [d.operands[0] for d in defs], span, splice=True)
     return b.emit(defs[0].op, (inner,), defs[0].attrs, defs[0].span)

@@ -131,9 +131,12 @@ def test_always_p_on_hz_builds_p_once_across_specs():
 
 
 def test_disturbance_makes_union_of_tubes_under_on_hj():
-    accepted, root, reasons, _ = verdict("hj", "F p | G q", disturbance=True)
+    accepted, root, _, compiled = verdict("hj", "F p | G q", disturbance=True)
     assert accepted and root is U
-    assert "under a disturbance is under" in reasons or reasons == ""
+    (union,) = [i for i in compiled.stages["lowered"].instrs() if i.op == "union"]
+    assert union.result.type.approx is E  # ideal typing knows no disturbance
+    (union,) = [i for i in compiled.ir.instrs() if i.op == "union"]
+    assert union.result.type.approx is U
 
 
 def test_hz_rejects_a_system_with_a_disturbance():
