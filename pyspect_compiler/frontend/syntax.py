@@ -41,11 +41,15 @@ class NamesEverywhere:
 
 @cache
 def spec_parser() -> Lark:
-    """The LALR parser (strict: any grammar conflict or terminal collision is an error)."""
+    """The LALR parser (strict: any grammar conflict or terminal collision is an error).
+
+    `cache=True` stores the built tables in the temp dir keyed by the grammar's
+    hash: building them (with the strict checks) takes ~1 s, loading ~30 ms.
+    """
     text = resources.files("pyspect_compiler.grammars").joinpath("spec.lark").read_text("utf-8")
     return Lark(text, parser="lalr", lexer="contextual", strict=True, propagate_positions=True,
                 start=["start", "formula_text", "override_value"], maybe_placeholders=True,
-                postlex=NamesEverywhere())
+                postlex=NamesEverywhere(), cache=True)
 
 
 def parse_tree(text: str, file: str, start: str = "start") -> Tree:
