@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import numpy as np
 import scipy.sparse as sp
-from scipy.optimize import LinearConstraint, linprog, milp
+from scipy.optimize import Bounds, LinearConstraint, linprog, milp
 
 from .zonotope import HybridZonotope
 
@@ -40,8 +40,10 @@ def _solve(Z: HybridZonotope, A: sp.csr_array, b: np.ndarray, cost: np.ndarray):
         return linprog(cost, A_eq=A, b_eq=b, bounds=np.column_stack([lo, hi]), method="highs")
     integrality = np.concatenate([np.zeros(Z.ngc), np.ones(Z.ngb)])
     cons = [LinearConstraint(A, b, b)] if A.shape[0] else []
-    from scipy.optimize import Bounds
-    return milp(cost, constraints=cons, integrality=integrality, bounds=Bounds(lo, hi))
+    # HiGHS' MIP presolve (scipy 1.17) wrongly reports some of these feasible
+    # problems infeasible (tests/hz/test_temporal.py::test_until_against_lp), so it is off.
+    return milp(cost, constraints=cons, integrality=integrality, bounds=Bounds(lo, hi),
+                options={"presolve": False})
 
 
 def is_empty(Z: HybridZonotope) -> bool:
@@ -51,8 +53,7 @@ def is_empty(Z: HybridZonotope) -> bool:
     if "empty" not in Z.cache:
         A, b, _G, _c = _factor_system(Z)
         res = _solve(Z, A, b, np.zeros(Z.ngc + Z.ngb))
-        Z.cache["empty"] = res.status == _INFEASIBLE or (res.status != _FEASIBLE and
-                                                          not _has_solution(res))
+        Z.cache["empty"] = res.status != _FEASIBLE
     return Z.cache["empty"]
 
 
@@ -108,6 +109,3 @@ def feasible_leaves(Z: HybridZonotope, limit: int = 4096) -> list[np.ndarray]:
             leaves.append(xb)
     return leaves
 
-
-def _has_solution(res) -> bool:
-    return getattr(res, "x", None) is not None
