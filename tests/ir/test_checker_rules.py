@@ -185,7 +185,8 @@ def test_row_pre_joins_backend_and_target():
     body = f"  %b = box x=[0, 1] : {S}\n  %r = pre %b strong=true : {T}"
     assert typed(body)["r"].approx is E
     assert typed(body, {"pre": U})["r"].approx is U
-    over = f"  %b = box x=[0, 1] : {S}\n  %o = complement %b : {S}\n  %r = pre %o strong=false : {T}"
+    over = (f"  %b = box x=[0, 1] : {S}\n  %o = complement %b : {S}\n"
+            f"  %r = pre %o strong=false : {T}")
     assert typed(over, {"box": U, "pre": U})["r"].approx is X  # under pre of an over target
 
 

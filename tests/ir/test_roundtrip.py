@@ -1,0 +1,77 @@
+"""print -> parse gives an equal program, for random well-typed programs."""
+
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from pyspect_compiler.ir.affine import Affine, Chain, Interval
+from pyspect_compiler.ir.approx import Approx
+from pyspect_compiler.ir.builder import Builder
+from pyspect_compiler.ir.ops import OPS
+from pyspect_compiler.ir.parser import parse_program
+from pyspect_compiler.ir.printer import format_program
+from pyspect_compiler.ir.typing import TypingContext
+from pyspect_compiler.ir.verifier import verify
+
+from .spec_helpers import assert_round_trip
+
+NAMES = ("x", "v", "theta", "t")
+numbers = st.one_of(st.integers(-100, 100).map(float),
+                    st.floats(-1e6, 1e6, allow_nan=False, allow_infinity=False))
+nonzero = numbers.filter(lambda c: c != 0)
+coeffs = st.lists(st.tuples(st.sampled_from(NAMES), nonzero), min_size=1, max_size=3,
+                  unique_by=lambda vc: vc[0]).map(tuple)
+affines = st.builds(Affine, coeffs, numbers)
+predicates = st.one_of(
+    st.builds(lambda e, a, b: Interval(e, min(a, b), max(a, b)), affines, numbers, numbers),
+    st.integers(1, 3).flatmap(lambda n: st.builds(
+        Chain, st.lists(affines, min_size=n + 1, max_size=n + 1).map(tuple),
+        st.lists(st.sampled_from(["<", "<=", ">", ">="]), min_size=n, max_size=n).map(tuple))))
+bounds = st.lists(st.tuples(st.sampled_from(NAMES[:3]), numbers, numbers), max_size=3,
+                  unique_by=lambda b: b[0]).map(
+    lambda bs: tuple((n, min(a, b), max(a, b)) for n, a, b in bs))
+LEAF_ATTRS = {
+    "box": bounds.map(lambda b: (("bounds", b),)),
+    "halfspace": st.builds(lambda c, b: (("coeffs", c), ("bound", b)), coeffs, numbers),
+    "prop": predicates.map(lambda p: (("pred", p),)),
+    "universe": st.just(()), "empty": st.just(()), "true": st.just(()), "false": st.just(()),
+}
+INNER = [name for name, op in OPS.items() if op.operands]
+contexts = st.builds(TypingContext, st.just("test"),
+                     st.dictionaries(st.sampled_from(list(OPS)),
+                                     st.sampled_from([Approx.EXACT, Approx.UNDER, Approx.OVER])),
+                     st.booleans(), st.booleans())
+
+
+@st.composite
+def programs(draw):
+    b = Builder(draw(contexts))
+    values = []
+    for k in range(draw(st.integers(1, 3))):
+        b.begin_block(f"s{k}", draw(st.sampled_from(["ltl", "ltl_ct"])), "test")
+        for _ in range(draw(st.integers(1, 8))):
+            if not values or draw(st.booleans()):
+                op = draw(st.sampled_from(sorted(LEAF_ATTRS)))
+                hint = draw(st.sampled_from([None, "p", "goal"]))
+                values.append(b.emit(op, (), draw(LEAF_ATTRS[op]), hint=hint))
+                continue
+            op = draw(st.sampled_from(INNER))
+            n = draw(st.integers(2, 4)) if OPS[op].nary else len(OPS[op].operands)
+            operands = tuple(draw(st.sampled_from(values)) for _ in range(n))
+            attrs = (("strong", draw(st.booleans())),) if OPS[op].attrs else ()
+            values.append(b.emit(op, operands, attrs))
+        b.end_block(draw(st.sampled_from(values)))
+    return b.program()
+
+
+@settings(max_examples=60, deadline=None)
+@given(programs())
+def test_print_parse_round_trip(program):
+    verify(program)
+    assert_round_trip(program)
+
+
+@settings(max_examples=30, deadline=None)
+@given(programs())
+def test_printing_is_a_fixed_point(program):
+    text = format_program(program)
+    assert format_program(parse_program(text)) == text
