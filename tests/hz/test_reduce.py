@@ -1,0 +1,70 @@
+"""Exact reduction keeps the set; the under-approximating one returns a subset."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from pyspect_compiler.backends.hz import runtime as rt
+from pyspect_compiler.backends.hz.runtime.milp import contains
+from pyspect_compiler.backends.hz.runtime.reduce import reduce_exact, reduce_under
+
+from .oracles import double_integrator
+
+
+@pytest.fixture(scope="module")
+def ctx():
+    return rt.HZContext(double_integrator(), horizon=3.0)
+
+
+def _points(seed: int, n: int = 60) -> np.ndarray:
+    return np.random.default_rng(seed).uniform([-100, -10], [100, 10], size=(n, 2))
+
+
+def test_redundant_box_factor_is_eliminated(ctx):
+    """x <= 50 cuts the box: the x factor's box is implied by the slack, so one factor
+    and the row go and the set is the box [-100, 50] x [-10, 10] again."""
+    s = rt.halfspace(ctx, {"x": 1.0}, 50.0)
+    assert s.sizes() == (3, 0, 1)
+    r = reduce_exact(s)
+    assert r.sizes() == (2, 0, 0)
+    for z in _points(0):
+        assert contains(r, z) == (z[0] <= 50.0)
+
+
+@pytest.mark.parametrize("seed", [1, 2, 3])
+def test_exact_reduction_keeps_membership(ctx, seed):
+    rng = np.random.default_rng(seed)
+    parts = []
+    for _ in range(2):
+        h = {"x": float(rng.uniform(-1, 1)), "v": float(rng.uniform(-10, 10))}
+        parts.append(rt.intersect(ctx, rt.halfspace(ctx, h, float(rng.uniform(-20, 20))),
+                                  rt.box(ctx, {"x": (float(rng.uniform(-90, 0)),
+                                                     float(rng.uniform(0, 90)))})))
+    s = rt.union(ctx, *parts)
+    g = rt.always_d(ctx, s).sets[0]
+    for Z in (s, g):
+        r = reduce_exact(Z)
+        assert r.ngc <= Z.ngc and r.nc <= Z.nc
+        assert [contains(r, z) for z in _points(seed)] == [contains(Z, z) for z in _points(seed)]
+
+
+def test_exact_reduction_detects_an_inconsistent_zero_row(ctx):
+    Z = rt.HybridZonotope.from_dense(np.eye(2), np.zeros((2, 0)), np.zeros(2),
+                                     np.zeros((1, 2)), np.zeros((1, 0)), np.array([1.0]))
+    assert reduce_exact(Z).known_empty
+
+
+def test_under_reduction_is_a_subset(ctx):
+    g = rt.always_d(ctx, rt.box(ctx, {"x": (-50, 50)})).sets[0]
+    r = reduce_under(g, max_generators=10)
+    assert r.ngc == 10
+    inside = [z for z in _points(7, 300) if contains(r, z)]
+    assert all(contains(g, z) for z in inside)
+
+
+def test_context_rejects_unknown_reduction():
+    with pytest.raises(ValueError, match="reduction must be one of"):
+        rt.HZContext(double_integrator(), 1.0, reduction="fast")
+    with pytest.raises(ValueError, match="needs max_generators"):
+        rt.HZContext(double_integrator(), 1.0, reduction="under")
