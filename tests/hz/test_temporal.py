@@ -139,3 +139,37 @@ def test_tubes_false_gives_one_set_per_operator():
     gf = rt.always_d(ctx, f)
     assert isinstance(gf, rt.HybridZonotope)
     assert contains(gf, np.array([3.5, 0.0]))
+
+
+def test_static_operands_broadcast_over_tubes():
+    """p & F q is a tube: the static p is intersected with F q at every step."""
+    system = small_system()
+    ctx = rt.HZContext(system, horizon=2.0)
+    p = rt.box(ctx, {"v": (-1, 1)})
+    f = rt.until_d(ctx, rt.box(ctx, {"x": (3, 5)}), rt.universe(ctx))
+    both = rt.intersect(ctx, p, f)
+    either = rt.union(ctx, p, f)
+    assert isinstance(both, rt.Tube) and len(both) == ctx.steps + 1
+    for k in range(ctx.steps + 1):
+        for z in grid(system, 9):
+            in_p = bool(-1 <= z[1] <= 1)
+            in_f = contains(f.sets[k], z)
+            assert contains(both.sets[k], z) == (in_p and in_f)
+            assert contains(either.sets[k], z) == (in_p or in_f)
+
+
+def test_result_api_by_name_and_time():
+    system = small_system()
+    ctx = rt.HZContext(system, horizon=2.0)
+    res = rt.realize(ctx, lambda c: {"g": rt.always_d(c, rt.box(c, {"x": (-1, 1)}))})["g"]
+    assert res.contains({"x": 0.0, "v": 0.0})
+    assert not res.contains({"x": 0.5, "v": 1.0})          # x leaves [-1, 1] next step
+    assert res.contains({"x": 0.5, "v": 1.0}, t=2.0)       # at t = N dt only p is asked
+    assert res.at(2) is res.at(2.0)
+    with pytest.raises(ValueError, match="outside 0..2"):
+        res.at(3)
+    with pytest.raises(ValueError, match="missing v"):
+        res.contains({"x": 0.0})
+    # 5 x 5 grid of the box: x in {-5, -2.5, 0, 2.5, 5}; only x = 0 rows can stay, and
+    # from (0, v) with v in {-2, -1, 0, 1, 2} exactly |v| <= 1 can brake in time
+    assert res.fraction((5, 5)) == pytest.approx(3 / 25)
