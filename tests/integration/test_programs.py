@@ -1,0 +1,152 @@
+"""End to end: spec text -> generated module -> sets, through the API, the
+standalone module and the CLI; the same spec on both backends."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from pyspect_compiler import compile_spec
+from pyspect_compiler.backends.execute import emit
+from pyspect_compiler.cli import main
+
+REPO = Path(__file__).resolve().parents[2]
+DI = str(REPO / "specs" / "double_integrator.spec")
+SMALL_HJ = {"grid": (41, 41), "accuracy": "first", "integrator": "rk1", "time_samples": 11}
+
+
+def analytic_safe(x: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """DESIGN.md §8: (x, v) can stay in |x| <= 50 iff |x| <= 50 and |x + v|v|/2| <= 50."""
+    return (np.abs(x) <= 50) & (np.abs(x + v * np.abs(v) / 2.0) <= 50)
+
+
+@pytest.fixture(scope="module")
+def hj_safe():
+    compiled = compile_spec(DI, backend="hj", spec="safe", options=SMALL_HJ)
+    return compiled, compiled.run(specs=["safe"]).results["safe"]
+
+
+def test_generated_hj_module_runs_alone_and_matches_the_api(hj_safe, tmp_path):
+    compiled, api_result = hj_safe
+    program = tmp_path / "prog.py"
+    program.write_text(emit(compiled, ["safe"]))
+    out = tmp_path / "result.npz"
+    done = subprocess.run([sys.executable, str(program), "--out", str(out)],
+                          capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.startswith("safe: fraction inside at t=0: ")
+    saved = np.load(out)
+    assert sorted(saved.files) == ["axis_v", "axis_x", "times", "tube", "value"]
+    np.testing.assert_allclose(saved["value"], api_result.values, atol=1e-6)
+    np.testing.assert_allclose(saved["axis_x"], np.linspace(-100, 100, 41))
+
+
+def test_hj_safe_set_is_sound_against_the_analytic_set(hj_safe):
+    _, result = hj_safe
+    x, v = np.meshgrid(*result.grid.axes, indexing="ij")
+    inside = result.at(0.0) <= 0
+    # under-approximation: a point inside must be truly safe, up to one cell of the grid
+    hx, hv = 200 / 40, 20 / 40
+    truly_outside = ~(analytic_safe(x - hx, v) | analytic_safe(x + hx, v)
+                      | analytic_safe(x, v - hv) | analytic_safe(x, v + hv))
+    assert not np.any(inside & truly_outside)
+    assert np.mean(inside == analytic_safe(x, v)) > 0.95
+
+
+def test_generated_hz_module_runs_alone_and_matches_the_api(tmp_path):
+    compiled = compile_spec(DI, backend="hz", spec="safe")
+    api = compiled.run(specs=["safe"]).results["safe"]
+    program = tmp_path / "prog.py"
+    program.write_text(emit(compiled, ["safe"]))
+    out = tmp_path / "hz.npz"
+    done = subprocess.run([sys.executable, str(program), "--out", str(out)],
+                          capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.splitlines()[0] == (
+        "safe: 242 continuous generators, 0 binary generators, 160 constraints")
+    saved = np.load(out)
+    for key, matrix in api.set.dense().items():
+        np.testing.assert_array_equal(saved[key], matrix)
+
+
+def test_emitted_hz_program_has_one_line_per_instruction():
+    compiled = compile_spec(DI, backend="hz", spec="safe")
+    source = emit(compiled, ["safe"])
+    body = source.split("def program(ctx):\n", 1)[1].split("\n\n", 1)[0].splitlines()
+    assert body[1:] == [
+        "    v_p = rt.box(ctx, {'x': (-50.0, 50.0)})  # 15:10 x in [-50, 50]",
+        "    v_0 = rt.always_d(ctx, v_p)  # 17:14 G p",
+        "    return {'safe': v_0}",
+    ]
+    assert "B=np.array([[0.125], [0.5]], dtype=float)" in source  # ZOH with dt = 0.5
+
+
+def run_json(capsys, *argv: str) -> tuple[int, list[dict]]:
+    code = main(list(argv))
+    out = capsys.readouterr().out
+    return code, [json.loads(line) for line in out.splitlines() if line.startswith("{")]
+
+
+def test_cli_run_hz_reports_sizes_and_membership(capsys, tmp_path):
+    save = tmp_path / "safe.npz"
+    code, (report,) = run_json(capsys, "run", DI, "--backend", "hz", "--spec", "safe",
+                               "--json", "--at", "x=0,v=0", "--save", str(save))
+    assert code == 0
+    assert report["accepted"] and report["approx"] == "exact"
+    assert (report["n_gc"], report["n_gb"], report["n_c"]) == (242, 0, 160)
+    assert report["contains"] is True
+    assert sorted(np.load(save).files) == ["Ab", "Ac", "Gb", "Gc", "b", "c"]
+
+
+def test_cli_run_hz_without_tubes_rejects_recur_with_exit_2(capsys):
+    code = main(["run", DI, "--backend", "hz", "--spec", "recur", "--set", "hz.tubes=false"])
+    out = capsys.readouterr().out
+    assert code == 2
+    assert "recur: rejected on hz" in out
+    assert "18:14: error: spec `recur` is rejected for hz" in out
+
+
+def test_cli_run_hj_json_keys(capsys):
+    code, reports = run_json(capsys, "run", DI, "--backend", "hj", "--json", "--at", "x=60,v=0",
+                             "--set", "hj.grid=31,31", "--set", "hj.accuracy=first",
+                             "--set", "hj.time_samples=5")
+    assert code == 0
+    assert [r["spec"] for r in reports] == ["safe", "recur"]
+    for r in reports:
+        assert {"spec", "backend", "accepted", "approx", "compile_s", "realize_s", "fraction",
+                "contains"} <= set(r)
+        assert r["accepted"] and r["approx"] == "under"
+    assert reports[0]["contains"] is False  # x = 60 is outside the strip
+    assert 0.35 < reports[0]["fraction"] < 0.45
+
+
+def test_bad_at_is_a_diagnostic_not_a_traceback(capsys):
+    code = main(["run", DI, "--backend", "hz", "--spec", "safe", "--at", "x=0,w=1"])
+    err = capsys.readouterr().err
+    assert code == 2
+    assert err.splitlines()[0] == "<--at>:1:1: error: bad --at entry 'w=1'"
+    assert err.splitlines()[-1] == "hint: write NAME=NUMBER for each of x, v"
+
+
+def png_is_drawn(path: Path) -> bool:
+    import matplotlib.image
+
+    pixels = matplotlib.image.imread(str(path))
+    return pixels.ndim == 3 and float(pixels[..., :3].std()) > 0.02
+
+
+def test_compare_agrees_on_g_p_and_plots(capsys, tmp_path):
+    plot = tmp_path / "cmp.png"
+    code = main(["compare", DI, "--spec", "safe", "--backends", "hj,hz", "--json",
+                 "--set", "hj.grid=51,51", "--set", "hj.time_samples=11",
+                 "--plot", str(plot)])
+    summary = json.loads(capsys.readouterr().out)
+    assert code == 0
+    assert [r["backend"] for r in summary["backends"]] == ["hj", "hz"]
+    assert summary["agreement"] >= 0.97
+    assert png_is_drawn(plot)
