@@ -25,7 +25,7 @@ def build_program(spec_file: ast.SpecFile, backend: str, logic: str,
                   only: str | None = None) -> Program:
     """The parsed-stage program of `spec_file` (or of its spec `only`)."""
     specs = spec_file.specs if only is None else (_find_spec(spec_file, only),)
-    b = Builder()
+    b = Builder(ctx=None)  # logic level: every direction is exact under the ideal backend
     lowering = _FormulaBuilder(spec_file, b)
     for spec in specs:
         b.begin_block(spec.name, logic, backend, spec.span)

@@ -1,9 +1,12 @@
 """Building programs: the one way passes and lowering create instructions.
 
-`emit` types each instruction as it is made (under a typing context, IDEAL by
-default) and returns a provisional value; `program()` then names the values:
-a value with a name hint (a prop's name) is `%name` (`%name.1` on a clash),
-every other value is numbered in program order (`%0`, `%1`, ...). So every
+`emit` types each instruction as it is made and returns a provisional value.
+Passes build with `ctx=None`: kinds and time dependence only, every direction
+exact (directions do not steer any pass); the pipeline then types the result
+once under IDEAL (passes.run_pipeline), which keeps the passes cheap.
+`program()` then names the values: a value with a name hint (a prop's name)
+is `%name` (`%name.1` on a clash), every other value is numbered in program
+order (`%0`, `%1`, ...). So every
 pass produces compact, deterministic names, and the textual IR of a stage
 depends only on the program, not on the passes' internals.
 """
@@ -15,7 +18,7 @@ from typing import Any
 from ..diagnostics import UNKNOWN_SPAN, Span
 from .core import Instr, Program, SpecBlock, Value
 from .ops import OPS
-from .typing import IDEAL, TypingContext, infer
+from .typing import IDEAL, TypingContext, infer, structural_type
 
 
 def _order(value: Value) -> int:
@@ -23,7 +26,7 @@ def _order(value: Value) -> int:
 
 
 class Builder:
-    def __init__(self, ctx: TypingContext = IDEAL, hashcons: bool = False) -> None:
+    def __init__(self, ctx: TypingContext | None = IDEAL, hashcons: bool = False) -> None:
         self.ctx = ctx
         self.hashcons = hashcons
         self._defs: dict[Value, Instr] = {}
@@ -32,7 +35,6 @@ class Builder:
         self._blocks: list[tuple[str, str, str, list[Instr], Value, Span]] = []
         self._current: list[Instr] | None = None
         self._header: tuple[str, str, str, Span] | None = None
-        self.reasons: dict[Value, str] = {}
 
     # ----------------------------------------------------------- blocks
 
@@ -49,21 +51,23 @@ class Builder:
     def emit(self, op: str, operands: tuple[Value, ...] = (), attrs: tuple = (),
              span: Span = UNKNOWN_SPAN, hint: str | None = None) -> Value:
         operands, attrs = tuple(operands), tuple(attrs)
-        # n-ary ops are commutative: operands in any order are the same set
-        key = (op, tuple(sorted(operands, key=_order)) if OPS[op].nary else operands, attrs)
-        if self.hashcons and key in self._keys:
-            found = self._keys[key]
-            self.suggest_name(found, hint)
-            return found
         opdef = OPS[op]
+        if self.hashcons:
+            # n-ary ops are commutative: operands in any order are the same set
+            key = (op, tuple(sorted(operands, key=_order)) if opdef.nary else operands, attrs)
+            found = self._keys.get(key)
+            if found is not None:
+                self.suggest_name(found, hint)
+                return found
         if not opdef.arity_ok(len(operands)):
             raise ValueError(f"{op} takes {opdef.operands} operands, got {len(operands)}")
-        ty, why = infer(self.ctx, op, dict(attrs), operands, self._defs.__getitem__)
+        if self.ctx is None:
+            ty = structural_type(opdef, attrs, operands)
+        else:
+            ty, _ = infer(self.ctx, op, dict(attrs), operands, self._defs.__getitem__)
         value = Value(f"#{len(self._defs)}", ty)
-        instr = Instr(value, op, operands, attrs, span)
-        self._defs[value] = instr
-        self._current.append(instr)
-        self.reasons[value] = why
+        self._defs[value] = Instr(value, op, operands, attrs, span)
+        self._current.append(self._defs[value])
         if self.hashcons:
             self._keys[key] = value
         self.suggest_name(value, hint)

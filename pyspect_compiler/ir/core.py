@@ -26,6 +26,11 @@ class Value:
     name: str  # printed as %name
     type: SetType
 
+    def __hash__(self) -> int:
+        # names are unique within a program, so equal values have equal names; hashing the
+        # name alone keeps dict lookups cheap (passes do millions of them)
+        return hash(self.name)
+
     def __str__(self) -> str:
         return f"%{self.name}"
 

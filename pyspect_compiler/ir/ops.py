@@ -16,14 +16,14 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
+from typing import NamedTuple
 
 from .approx import Approx, flip, join
 
 E, U, O, X = Approx.EXACT, Approx.UNDER, Approx.OVER, Approx.INVALID
 
 
-@dataclass(frozen=True)
-class Operand:
+class Operand(NamedTuple):
     """What a transfer rule knows about one operand."""
 
     name: str  # "%p", for reasons

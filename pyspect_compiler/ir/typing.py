@@ -11,7 +11,7 @@ from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 
 from .approx import Approx, join
-from .ops import OPS, Operand, RuleContext, is_final_forcing
+from .ops import INVARIANT_LIKE, OPS, Operand, RuleContext, is_final_forcing
 from .types import STATIC, TEMPORAL, SetType
 
 
@@ -45,6 +45,19 @@ def attrs_mention_time(op_name: str, attrs: dict) -> bool:
     return False
 
 
+def structural_type(opdef, attrs: tuple, operands: tuple) -> SetType:
+    """Kind and time dependence only (every direction exact): what passes need."""
+    temporal = opdef.temporal or any(v.type.kind == TEMPORAL for v in operands)
+    varying = any(v.type.varying for v in operands) or (
+        bool(attrs) and attrs_mention_time(opdef.name, dict(attrs)))
+    return _TYPES[temporal, varying]
+
+
+_RULE_CONTEXTS = {d: RuleContext(disturbance=d) for d in (False, True)}
+_TYPES = {(t, v): SetType(Approx.EXACT, TEMPORAL if t else STATIC, v)
+          for t in (False, True) for v in (False, True)}
+
+
 def infer(ctx: TypingContext, op_name: str, attrs: dict, operands: tuple,
           defn: Callable) -> tuple[SetType, str]:
     """The type of `op_name(operands; attrs)` and the reason for its direction.
@@ -59,11 +72,14 @@ def infer(ctx: TypingContext, op_name: str, attrs: dict, operands: tuple,
     if isinstance(direction, Unsupported):
         return (SetType(Approx.INVALID, kind, varying),
                 f"the {ctx.backend} backend does not implement {op_name}: {direction.reason}")
-    rctx = RuleContext(disturbance=ctx.disturbance)
+    rctx = _RULE_CONTEXTS[ctx.disturbance]
+
+    forcing = op_name in INVARIANT_LIKE  # only rci/always_d ask whether operands force
 
     def read(tube: bool) -> tuple[Operand, ...]:
-        return tuple(Operand(str(v), v.type.tube_approx if tube else v.type.approx,
-                             v.type.temporal, _final_forcing(defn(v))) for v in operands)
+        return tuple(Operand(f"%{v.name}", v.type.tube_approx if tube else v.type.approx,
+                             v.type.temporal, forcing and _final_forcing(defn(v)))
+                     for v in operands)
 
     core, why = opdef.rule(read(opdef.dynamic), attrs, rctx)
     approx = join(direction, core)
@@ -71,8 +87,10 @@ def infer(ctx: TypingContext, op_name: str, attrs: dict, operands: tuple,
         tube = approx
         if not ctx.tubes and opdef.fresh_horizon is not None:
             tube = join(approx, opdef.fresh_horizon(attrs))
-    else:
+    elif any(v.type.tube is not None for v in operands):
         tube = join(direction, opdef.rule(read(True), attrs, rctx)[0])
+    else:
+        tube = approx
     reason = why
     if direction is not Approx.EXACT:
         reason += f"; {ctx.backend} computes {op_name} as {direction}"

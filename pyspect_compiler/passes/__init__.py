@@ -10,7 +10,9 @@ runs the IR verifier after every pass (the tests always do).
 from __future__ import annotations
 
 from ..diagnostics import CompileError
+from ..ir.checker import retype
 from ..ir.core import Program
+from ..ir.typing import IDEAL
 from ..ir.verifier import verify
 from . import cse, dce, desugar, lower_logic, lower_predicates, nnf, simplify  # noqa: F401
 from .base import REGISTRY, Pass, register
@@ -39,7 +41,8 @@ def run_pipeline(program: Program, pipeline: str = DEFAULT_PIPELINE,
         program = fn(program)
         if verify_each:
             verify(program, after=name)
-    return program
+    # passes track kinds only; type the result's directions once, under the ideal backend
+    return retype(program, IDEAL)[0]
 
 
 __all__ = ["DEFAULT_PIPELINE", "REGISTRY", "default_pipeline", "parse_pipeline", "register",

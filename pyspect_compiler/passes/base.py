@@ -37,7 +37,7 @@ def copy(b: Builder, instr: Instr, operands: tuple[Value, ...]) -> Value:
 def rebuild(program: Program, rewrite: Rewrite = copy, hashcons: bool = False,
             blocks: Callable[[str], bool] | None = None) -> Program:
     """Apply `rewrite` to every instruction (of the blocks selected by `blocks`; others copy)."""
-    b = Builder(hashcons=hashcons)
+    b = Builder(ctx=None, hashcons=hashcons)
     env: dict[Value, Any] = {}
     for block in program.blocks:
         b.begin_block(block.name, block.logic, block.backend, block.span)
