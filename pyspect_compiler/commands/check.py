@@ -15,6 +15,7 @@ from ..diagnostics import CompileError
 from ..frontend import parse_file
 from ..frontend.ast import SpecFile, VarDecl
 from ..frontend.printer import format_formula, format_value
+from .common import add_spec_args
 
 DEFAULT_LOGIC = "backend default (hj: ltl_ct, hz: ltl)"
 
@@ -24,12 +25,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "check", help="check a spec file and summarize it",
         description="Parse and resolve FILE, print a summary and 'ok'. With --backend, also "
                     "lower it and type-check it against that backend.")
-    parser.add_argument("file", metavar="FILE", help="the .spec file")
+    add_spec_args(parser)
     parser.add_argument("--backend", choices=BACKENDS, help="also check against this backend")
-    parser.add_argument("--set", dest="overrides", action="append", default=[], metavar="K=V",
-                        help="override a backend option, e.g. --set hj.grid=181,181")
-    parser.add_argument("--allow-over", action="store_true",
-                        help="accept specs whose result is only an over-approximation")
     parser.add_argument("--json", action="store_true", help="print the summary as JSON")
     parser.set_defaults(func=run)
 

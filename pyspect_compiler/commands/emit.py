@@ -10,6 +10,7 @@ from ..backends.execute import emit
 from ..backends.options import BACKENDS, apply_overrides
 from ..compiler import compile_spec
 from ..frontend import parse_file
+from .common import add_spec_args
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -17,14 +18,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "emit", help="write the generated reachability program",
         description="Compile FILE for a backend and write the generated Python module "
                     "(run it with `python prog.py --out result.npz`).")
-    parser.add_argument("file", metavar="FILE", help="the .spec file")
+    add_spec_args(parser)
     parser.add_argument("--backend", choices=BACKENDS, required=True)
     parser.add_argument("--spec", action="append", metavar="NAME",
                         help="emit only this spec (repeatable); default: every spec")
-    parser.add_argument("--set", dest="overrides", action="append", default=[], metavar="K=V",
-                        help="override a backend option, e.g. --set hj.grid=181,181")
-    parser.add_argument("--allow-over", action="store_true",
-                        help="accept specs whose result is only an over-approximation")
     parser.add_argument("-o", "--output", metavar="PATH", help="write here instead of stdout")
     parser.set_defaults(func=run)
 

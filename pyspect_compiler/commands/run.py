@@ -22,17 +22,14 @@ from ..backends.options import BACKENDS, apply_overrides
 from ..compiler import Compiled, compile_spec
 from ..diagnostics import CompileError, Span
 from ..frontend import parse_file
+from .common import add_spec_args
 
 
 def add_common(parser: argparse.ArgumentParser) -> None:
     """Flags shared by `run` and `compare`."""
-    parser.add_argument("file", metavar="FILE", help="the .spec file")
+    add_spec_args(parser)
     parser.add_argument("--spec", action="append", metavar="NAME",
                         help="run only this spec (repeatable); default: every spec")
-    parser.add_argument("--set", dest="overrides", action="append", default=[], metavar="K=V",
-                        help="override a backend option, e.g. --set hj.grid=181,181")
-    parser.add_argument("--allow-over", action="store_true",
-                        help="accept specs whose result is only an over-approximation")
     parser.add_argument("--at", metavar="STATE", help="test membership at t=0, e.g. x=0,v=0")
     parser.add_argument("--plot", metavar="PNG", help="plot the set(s) to this file")
     parser.add_argument("--slice", metavar="STATE",
@@ -166,8 +163,19 @@ def run(args: argparse.Namespace) -> int:
     for r in reports:
         print(json.dumps(r)) if args.json else print_report(r)
     if args.plot and realized:
-        from ..plot import plot_results
-
-        plot_results({compiled.backend: realized.results}, compiled.spec_file, args.plot,
-                     slice_text=args.slice)
+        write_plots(compiled, realized.results, args)
     return 0 if len(accepted) == len(names) else 2
+
+
+def write_plots(compiled: Compiled, results: dict, args: argparse.Namespace) -> None:
+    """The sets at a few times; for hj with more than two states also the (x, y, t) view."""
+    from ..plot import plot_results, plot_tube_3d
+
+    spec_file = compiled.spec_file
+    plot_results({compiled.backend: results}, spec_file, args.plot, slice_text=args.slice)
+    written = [args.plot]
+    if compiled.backend == "hj" and len(spec_file.system.states) > 2:
+        for name, result in results.items():
+            path = save_path(args.plot, f"{name}_xyt", True)
+            written.append(str(plot_tube_3d(result, spec_file, str(path), args.slice)))
+    print(f"plots: {', '.join(map(str, written))}", file=sys.stderr)
