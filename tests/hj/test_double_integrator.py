@@ -92,8 +92,9 @@ def test_always_eventually_p_matches_an_extended_grid_solve_with_the_box_as_cons
                        (100 + margin * dx, 10 + margin * dv),
                        (shape[0] + 2 * margin, shape[1] + 2 * margin))
     x, v = wide.states[..., 0], wide.states[..., 1]
-    # a hair of slack keeps the faces inside despite float32 rounding of the wide grid
-    outside_box = jnp.maximum(jnp.abs(x) - 100, jnp.abs(v) - 10) - 1e-4
+    # our box wall (zero on the faces, one largest cell of value per cell), with a hair
+    # of slack that keeps the faces inside despite float32 rounding of the wide grid
+    outside_box = jnp.maximum(jnp.abs(x) - 100, (jnp.abs(v) - 10) * (dx / dv)) - 1e-4
     p = jnp.maximum(jnp.abs(x) - 50 - 1e-4, outside_box)
     reach = oracle.solve_backward(wide, "weno5", HORIZON, 41, p,
                                   lambda _, w: jnp.minimum(jnp.maximum(w, outside_box), p))

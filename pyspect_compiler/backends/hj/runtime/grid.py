@@ -63,13 +63,17 @@ class Grid:
                     mask[tuple(index)] = True
         return mask
 
+    def wall_slope(self, axis: int) -> float:
+        """Slope of the box wall along `axis`: one largest cell of value per cell."""
+        return max(self.spacing) / self.spacing[axis]
+
     def pad(self, values, axis: int, width: int):
         """`values` with `width` ghost cells on both sides of grid axis `axis`.
 
         Periodic axes wrap. Other axes extrapolate linearly, floored by the
-        distance outside the box (k cells out: k * spacing): the box is a
-        constraint of every solve, so a state outside it is never inside a set,
-        and a trajectory forced across the face gains value there.
+        box wall (k cells out: k times the largest cell, see solver.within_box):
+        the box is a constraint of every solve, so a state outside it is never
+        inside a set, and a trajectory forced across the face gains value there.
         """
         n = self.shape[axis]
         ax = values.ndim - self.ndim + axis
@@ -82,7 +86,7 @@ class Grid:
         last = lax.slice_in_dim(values, n - 1, n, axis=ax)
         before = lax.slice_in_dim(values, n - 2, n - 1, axis=ax)
         steps = _ramp(width, ax, values.ndim, values.dtype)
-        outside = steps * self.spacing[axis]
+        outside = steps * max(self.spacing)
         head = jnp.maximum(first + steps * (first - second), outside)
         tail = jnp.maximum(last + steps * (last - before), outside)
         return jnp.concatenate([jnp.flip(head, axis=ax), values, tail], axis=ax)

@@ -42,15 +42,17 @@ def rci(ctx, constraint):
 
 
 def within_box(ctx, constraint):
-    """The constraint intersected with the state box's signed distance (zero on its faces).
+    """The constraint intersected with the state box's wall (zero on its faces).
 
-    On the grid the box changes no sign, but it shapes V into a Lipschitz wall
-    toward each face, so that the scheme sees a trajectory pushed across a face
-    lose the set, as the state constraint says (ghost cells continue the wall).
+    On the grid the wall changes no sign, but it shapes V toward each face so
+    that the scheme sees a trajectory pushed across a face lose the set, as the
+    state constraint says (the ghost cells continue the wall, see Grid.pad).
+    The wall is the distance to the face in cells times the largest cell, so
+    that it is equally steep, per cell, along every axis.
     """
     grid, zs = ctx.grid, ctx.mesh()
-    walls = [jnp.abs(zs[i] - (grid.lo[i] + grid.hi[i]) / 2) - (grid.hi[i] - grid.lo[i]) / 2
-             for i in range(grid.ndim) if not grid.periodic[i]]
+    walls = [(jnp.abs(zs[i] - (grid.lo[i] + grid.hi[i]) / 2) - (grid.hi[i] - grid.lo[i]) / 2)
+             * grid.wall_slope(i) for i in range(grid.ndim) if not grid.periodic[i]]
     constraint = ctx.cast(constraint)
     if not walls:
         return constraint
