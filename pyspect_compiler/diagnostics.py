@@ -56,7 +56,8 @@ class CompileError(Exception):
                else f"{span.file}: error: {self.message}"]
         text = span.source_line()
         if text:
-            width = (span.end_col - span.col) if span.end_line == span.line else len(text) - span.col + 1
+            same_line = span.end_line == span.line
+            width = (span.end_col - span.col) if same_line else len(text) - span.col + 1
             out.append(f"    {text}")
             out.append("    " + " " * (span.col - 1) + "^" + "~" * max(0, width - 1))
         out.extend(f"note: {n}" for n in self.notes)
