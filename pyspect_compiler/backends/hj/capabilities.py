@@ -11,8 +11,17 @@ from __future__ import annotations
 from collections.abc import Mapping
 from typing import Any
 
+from ...diagnostics import CompileError
 from ...frontend.ast import System
-from ..base import EXACT, SET_ALGEBRA, UNDER, Direction, Unsupported, logic_level_unsupported
+from ..base import (
+    EXACT,
+    SET_ALGEBRA,
+    UNDER,
+    Direction,
+    SystemProblem,
+    Unsupported,
+    logic_level_unsupported,
+)
 
 DISCRETE = ("HJ solves continuous-time problems; {op} is a discrete-time op"
             " (logic ltl): use the hz backend")
@@ -35,8 +44,20 @@ class HJBackend:
     def tubes(self, options: Mapping[str, Any]) -> bool:
         return True
 
-    def system_problem(self, system: System | None) -> None:
-        return None  # disturbances are handled (∀d in the Hamiltonian)
+    def system_problem(self, system: System | None) -> SystemProblem | None:
+        """Dynamics HJ cannot solve (discrete time, no closed-form optimal input), or None.
+
+        Disturbances are fine: ∀d enters the Hamiltonian.
+        """
+        if system is None:
+            return None
+        from ...dynamics.hj import hj_system  # imports jax: only when a system is checked
+
+        try:
+            hj_system(system)
+        except CompileError as err:
+            return SystemProblem(err.message, err.span, err.hint)
+        return None
 
 
 BACKEND = HJBackend()

@@ -13,6 +13,7 @@ from collections.abc import Mapping
 from typing import Any
 
 from ...diagnostics import CompileError
+from ...dynamics.linear import linear_matrices
 from ...frontend.ast import System
 from ..base import (
     EXACT,
@@ -51,13 +52,19 @@ class HZBackend:
         return value if isinstance(value, bool) else str(value).lower() == "true"
 
     def system_problem(self, system: System | None) -> SystemProblem | None:
-        if system is None or not system.disturbances:
+        if system is None:
             return None
-        d = system.disturbances[0]
-        return SystemProblem(
-            f"the hz backend does not support disturbances yet (system `{system.name}`"
-            f" declares disturbance `{d.name}`)", d.span,
-            "use the hj backend, or remove the disturbance")
+        if system.disturbances:
+            d = system.disturbances[0]
+            return SystemProblem(
+                f"the hz backend does not support disturbances yet (system `{system.name}`"
+                f" declares disturbance `{d.name}`)", d.span,
+                "use the hj backend, or remove the disturbance")
+        try:  # hz steps linear dynamics: a nonlinear term is named at its span
+            linear_matrices(system)
+        except CompileError as err:
+            return SystemProblem(err.message, err.span, err.hint)
+        return None
 
 
 BACKEND = HZBackend()
