@@ -90,3 +90,34 @@ def test_vertex_hamiltonian_of_a_monotone_system_matches_the_affine_one():
         results.append(rt.realize(ctx, program)["r"])
     np.testing.assert_allclose(results[0].tube, results[1].tube, atol=1e-5)
     assert_interval(results[0].values, ctx.grid.axes[0], -5.0, 5.0)
+
+
+def test_three_dimensional_product_of_independent_systems():
+    """x' = v, v' = u1 and y' = u2 are independent, so G (p_x & p_y) in 3-D is the
+    intersection of the 2-D and 1-D answers (checks the n-D stencils and Hamiltonian)."""
+    from pyspect_compiler.dynamics.model import HJSystem
+
+    from .systems import double_integrator
+
+    planar, line = double_integrator(), integrator_1d(u_max=0.5)
+    both = HJSystem(
+        state_names=("x", "v", "y"), input_names=("u1", "u2"), dist_names=(),
+        state_lo=np.array([-100.0, -10.0, -10.0]), state_hi=np.array([100.0, 10.0, 10.0]),
+        periodic=(False, False, False),
+        u_lo=np.array([-1.0, -0.5]), u_hi=np.array([1.0, 0.5]), d_lo=np.zeros(0), d_hi=np.zeros(0),
+        affine=True,
+        drift=lambda z: [z[1], 0.0, 0.0],
+        input_gain=lambda z: [[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]],
+        dist_gain=lambda z: [[], [], []],
+    )
+    options = {"accuracy": "weno5", "time_samples": 5}
+    ctx3 = rt.HJContext(both, 8.0, (41, 21, 21), **options)
+    ctx2 = rt.HJContext(planar, 8.0, (41, 21), **options)
+    ctx1 = rt.HJContext(line, 8.0, (21,), **options)
+    three = rt.realize(ctx3, lambda c: {"r": rt.rci(c, rt.box(c, {"x": (-50.0, 50.0),
+                                                                  "y": (-4.0, 4.0)}))})["r"]
+    two = rt.realize(ctx2, lambda c: {"r": rt.rci(c, rt.box(c, {"x": (-50.0, 50.0)}))})["r"]
+    one = rt.realize(ctx1, lambda c: {"r": rt.rci(c, rt.box(c, {"z": (-4.0, 4.0)}))})["r"]
+    product = np.maximum(two.tube[:, :, :, None], one.tube[:, None, None, :])
+    assert np.mean((three.tube <= 0) == (product <= 0)) >= 0.995
+    assert three.fraction() == pytest.approx(two.fraction() * one.fraction(), abs=0.01)

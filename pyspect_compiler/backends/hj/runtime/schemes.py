@@ -27,6 +27,8 @@ def one_sided(scheme: str, padded, spacing: float, axis: int, n: int):
     """(left, right) derivatives along `axis` of a line padded by GHOSTS[scheme]."""
     width = GHOSTS[scheme]
     diffs = jnp.diff(padded, axis=axis) * (1.0 / spacing)
+    if scheme == "weno5":
+        return _weno5(diffs, axis, n)
 
     def shifted(k: int):
         # D_{i+k} for all grid points i: the slope from point i+k to i+k+1.
@@ -67,27 +69,48 @@ def _weno3_side(v1, v2, v3):
     return q1 + w0 * (q0 - q1)
 
 
-def _weno5(d: Callable):
-    m3, m2, m1, p0, p1, p2 = d(-3), d(-2), d(-1), d(0), d(1), d(2)
-    return _weno5_side(m3, m2, m1, p0, p1), _weno5_side(p2, p1, p0, m1, m2)
+def _weno5(diffs, axis: int, n: int):
+    """WENO5 of Jiang and Peng, both sides at once.
+
+    Each three-slope window (D_j, D_j+1, D_j+2) serves both sides: the left
+    derivative at i reads windows i-3, i-2, i-1 and the right one i, i-1, i-2
+    (mirrored), so the smoothness indicators and the two middle candidate
+    stencils are computed once per window, not once per side.
+    """
+    windows = n + 3  # j = -3 .. n-1
+    w0, w1, w2 = (lax.slice_in_dim(diffs, k, k + windows, axis=axis) for k in range(3))
+    curvature = 13.0 / 12.0 * (w0 - 2.0 * w1 + w2) ** 2
+    smooth_rising = curvature + 0.25 * (w0 - 4.0 * w1 + 3.0 * w2) ** 2
+    smooth_middle = curvature + 0.25 * (w0 - w2) ** 2
+    smooth_falling = curvature + 0.25 * (3.0 * w0 - 4.0 * w1 + w2) ** 2
+    extrapolate_up = w0 / 3.0 - 7.0 / 6.0 * w1 + 11.0 / 6.0 * w2
+    extrapolate_down = 11.0 / 6.0 * w0 - 7.0 / 6.0 * w1 + w2 / 3.0
+    towards_last = w0 / 3.0 + 5.0 / 6.0 * w1 - w2 / 6.0
+    towards_middle = -w0 / 6.0 + 5.0 / 6.0 * w1 + w2 / 3.0
+
+    def at(arr, k: int):  # the window that starts at slope D_{i+k}
+        return lax.slice_in_dim(arr, 3 + k, 3 + k + n, axis=axis)
+
+    left = _weno5_weights(
+        (at(extrapolate_up, -3), at(towards_middle, -2), at(towards_last, -1)),
+        (at(smooth_rising, -3), at(smooth_middle, -2), at(smooth_falling, -1)))
+    right = _weno5_weights(
+        (at(extrapolate_down, 0), at(towards_last, -1), at(towards_middle, -2)),
+        (at(smooth_falling, 0), at(smooth_middle, -1), at(smooth_rising, -2)))
+    return left, right
 
 
-def _weno5_side(v1, v2, v3, v4, v5):
-    q0 = v1 / 3.0 - 7.0 / 6.0 * v2 + 11.0 / 6.0 * v3
-    q1 = -v2 / 6.0 + 5.0 / 6.0 * v3 + v4 / 3.0
-    q2 = v3 / 3.0 + 5.0 / 6.0 * v4 - v5 / 6.0
-    b0 = 13.0 / 12.0 * (v1 - 2 * v2 + v3) ** 2 + 0.25 * (v1 - 4 * v2 + 3 * v3) ** 2
-    b1 = 13.0 / 12.0 * (v2 - 2 * v3 + v4) ** 2 + 0.25 * (v2 - v4) ** 2
-    b2 = 13.0 / 12.0 * (v3 - 2 * v4 + v5) ** 2 + 0.25 * (3 * v3 - 4 * v4 + v5) ** 2
+def _weno5_weights(candidates, indicators):
+    q0, q1, q2 = candidates
+    b0, b1, b2 = indicators
     # Normalise the indicators by their sum first, so that the one-division
-    # form of the weights below cannot overflow float32 on steep fronts.
+    # form of the weights gamma_k / (eps + b_k)^2 cannot overflow float32.
     scale = 1.0 / (b0 + b1 + b2 + _TINY)
     s0 = (b0 * scale + _EPS) ** 2
     s1 = (b1 * scale + _EPS) ** 2
     s2 = (b2 * scale + _EPS) ** 2
     a0, a1, a2 = 0.1 * s1 * s2, 0.6 * s0 * s2, 0.3 * s0 * s1
-    inv = 1.0 / (a0 + a1 + a2)
-    return (a0 * q0 + a1 * q1 + a2 * q2) * inv
+    return (a0 * q0 + a1 * q1 + a2 * q2) / (a0 + a1 + a2)
 
 
-_SCHEMES = {"first": _first, "eno2": _eno2, "weno3": _weno3, "weno5": _weno5}
+_SCHEMES = {"first": _first, "eno2": _eno2, "weno3": _weno3}
