@@ -150,3 +150,54 @@ def test_compare_agrees_on_g_p_and_plots(capsys, tmp_path):
     assert [r["backend"] for r in summary["backends"]] == ["hj", "hz"]
     assert summary["agreement"] >= 0.97
     assert png_is_drawn(plot)
+
+
+def test_hj_rejects_a_discrete_system_at_its_first_equation(capsys):
+    code = main(["check", str(REPO / "specs" / "discrete_next.spec"), "--backend", "hj"])
+    out = capsys.readouterr().out
+    assert code == 2
+    assert "specs/discrete_next.spec:13:3: error: HJ needs continuous-time dynamics" in out
+    assert "hint: write the equations as x' = ..., or use backend hz" in out
+
+
+def test_discrete_spec_with_next_runs_on_hz(capsys):
+    code, reports = run_json(capsys, "run", str(REPO / "specs" / "discrete_next.spec"),
+                             "--backend", "hz", "--json")
+    assert code == 0
+    assert all(r["accepted"] and r["approx"] == "exact" for r in reports)
+
+
+def two_steps_lp(x0: np.ndarray) -> bool:
+    """Brute force for `safe & X (safe & X home)`: an LP over u0, u1 (box kept, as DESIGN §4)."""
+    from scipy.optimize import linprog
+
+    A = np.array([[1.0, 0.5], [0.0, 1.0]])
+    B = np.array([0.125, 0.5])
+    rows, rhs = [], []
+
+    def within(M, c, lo, hi):  # lo <= M u + c <= hi, componentwise
+        for i in range(len(c)):
+            rows.extend([M[i], -M[i]])
+            rhs.extend([hi[i] - c[i], c[i] - lo[i]])
+
+    M1 = np.array([[B[0], 0.0], [B[1], 0.0]])
+    c1 = A @ x0
+    M2 = np.column_stack([A @ B, B])
+    c2 = A @ c1
+    within(M1, c1, [-8, -2], [8, 2])
+    within(M2, c2, [-1, -0.5], [1, 0.5])
+    if not (-8 <= x0[0] <= 8 and -2 <= x0[1] <= 2):
+        return False
+    res = linprog(np.zeros(2), A_ub=np.array(rows), b_ub=np.array(rhs), bounds=[(-1, 1)] * 2)
+    return res.status == 0
+
+
+def test_next_spec_matches_brute_force_near_its_boundary():
+    compiled = compile_spec(str(REPO / "specs" / "discrete_next.spec"), backend="hz",
+                            spec="two_steps")
+    result = compiled.run(specs=["two_steps"]).results["two_steps"]
+    rng = np.random.default_rng(1)
+    points = np.column_stack([rng.uniform(-3, 3, 250), rng.uniform(-2, 2, 250)])
+    truth = np.array([two_steps_lp(p) for p in points])
+    assert 20 < truth.sum() < 230  # the sample straddles the boundary
+    assert [result.contains(p) for p in points] == truth.tolist()
