@@ -121,3 +121,22 @@ def test_three_dimensional_product_of_independent_systems():
     product = np.maximum(two.tube[:, :, :, None], one.tube[:, None, None, :])
     assert np.mean((three.tube <= 0) == (product <= 0)) >= 0.995
     assert three.fraction() == pytest.approx(two.fraction() * one.fraction(), abs=0.01)
+
+
+def test_the_compiled_model_of_the_paper_spec_runs_like_the_hand_built_one():
+    """specs/double_integrator.spec through the front end and dynamics.hj_system gives the
+    same value function as the HJSystem built by hand (the runtime's input contract)."""
+    from pathlib import Path
+
+    from pyspect_compiler.dynamics import hj_system
+    from pyspect_compiler.frontend import parse_file
+
+    from .systems import double_integrator
+
+    spec = Path(__file__).resolve().parents[2] / "specs" / "double_integrator.spec"
+    program = lambda c: {"safe": rt.rci(c, rt.box(c, {"x": (-50.0, 50.0)}))}  # noqa: E731
+    values = []
+    for model in (hj_system(parse_file(spec).system), double_integrator()):
+        ctx = rt.HJContext(model, 40.0, (31, 31), accuracy="first", integrator="rk1")
+        values.append(rt.realize(ctx, program)["safe"].tube)
+    np.testing.assert_allclose(values[0], values[1], atol=1e-4)

@@ -127,3 +127,22 @@ def test_bad_options_are_rejected(option, value, message):
 def test_grid_must_match_the_states():
     with pytest.raises(ValueError, match="grid has 1 axes for 2 states"):
         rt.HJContext(double_integrator(), 10.0, (21,))
+
+
+def test_progress_is_reported_per_time_sample_only_for_big_solves(monkeypatch):
+    from pyspect_compiler.backends.hj.runtime import solver
+
+    def program(c):
+        stay = rt.rci(c, rt.box(c, {"z": (-5.0, 5.0)}))
+        return {"a": stay, "b": rt.reach(c, rt.box(c, {"z": (-1.0, 1.0)}), stay)}
+
+    calls = []
+    record = lambda *args: calls.append(args)  # noqa: E731
+    small = rt.HJContext(integrator_1d(), 4.0, (41,), time_samples=5, progress=record)
+    rt.realize(small, program)
+    assert calls == []  # a short solve carries no callback
+    monkeypatch.setattr(solver, "PROGRESS_MIN_UPDATES", 0)
+    big = rt.HJContext(integrator_1d(), 4.0, (41,), time_samples=5, progress=record)
+    out = rt.realize(big, program)
+    assert sorted(calls) == [(s, k, 4) for s in (1, 2) for k in (1, 2, 3, 4)]
+    np.testing.assert_array_equal(out["a"].tube, rt.realize(small, program)["a"].tube)

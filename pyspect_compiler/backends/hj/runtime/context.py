@@ -25,11 +25,16 @@ class HJContext:
 
     The Hamiltonian, its Lax-Friedrichs bounds and the CFL step count are
     computed here, once, on the host; nothing about them depends on the sets.
+    `progress(solve, done, total)`, if given, is called on the host after each
+    time sample of every reach or rci that is big enough to take a while
+    (`solve` numbers those solves from 1 in program order; small ones never
+    call it, so a short run carries no callback).
     """
 
     def __init__(self, system: HJSystem, horizon: float, grid: Sequence[int],
                  accuracy: str = "weno5", integrator: str = "rk3", time_samples: int = 41,
-                 cfl: float = 0.75, dtype: str = "float32") -> None:
+                 cfl: float = 0.75, dtype: str = "float32",
+                 progress: Callable[[int, int, int], None] | None = None) -> None:
         if accuracy not in ACCURACIES:
             raise ValueError(f"unknown accuracy {accuracy!r}; "
                              f"expected one of {', '.join(ACCURACIES)}")
@@ -56,11 +61,18 @@ class HJContext:
         self.far = float(sum(h - lo for lo, h in zip(self.grid.lo, self.grid.hi, strict=True)))
         self._axes: Sequence | None = None
         self._times: object | None = None
+        self.progress = progress
+        self._solves = 0
         self._compiled: dict = {}
 
     def mesh(self) -> list:
         """Coordinate arrays (traced inside realize) broadcasting to the grid."""
         return self.grid.mesh(self._axes)
+
+    def count_solve(self) -> int:
+        """Number the solves of the program being traced (for progress reports)."""
+        self._solves += 1
+        return self._solves
 
     def times_array(self):
         return self.times if self._times is None else self._times

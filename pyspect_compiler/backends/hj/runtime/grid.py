@@ -43,6 +43,10 @@ class Grid:
     def ndim(self) -> int:
         return len(self.shape)
 
+    @property
+    def size(self) -> int:
+        return int(np.prod(self.shape))
+
     def mesh(self, axes: Sequence | None = None) -> list:
         """One coordinate array per state, shaped to broadcast against the grid."""
         axes = self.axes if axes is None else axes

@@ -12,6 +12,7 @@ from __future__ import annotations
 from collections.abc import Callable, Sequence
 from functools import reduce
 
+import jax
 import jax.numpy as jnp
 from jax import lax
 
@@ -85,7 +86,11 @@ def _backward(ctx, final, impose: Callable, inputs: Sequence):
     tubes = [i for i, a in enumerate(inputs) if is_tube(ctx, a)]
     pairs = tuple((inputs[i][:-1], inputs[i][1:]) for i in tubes)
 
-    def interval(v, pair):
+    report = _progress_reporter(ctx)
+
+    def interval(v, xs):
+        index, pair = xs  # interval `index` is [t_index, t_index+1]
+
         def substep(k, v):
             v = step(v, rhs, dt)
             weight = (k + 1).astype(v.dtype) / steps  # 1 at the earlier sample
@@ -95,7 +100,28 @@ def _backward(ctx, final, impose: Callable, inputs: Sequence):
             return impose(v, *now)
 
         v = lax.fori_loop(0, steps, substep, v)
+        if report is not None:
+            jax.debug.callback(report, index)
         return v, v
 
+    pairs = (jnp.arange(len(ctx.times) - 1), pairs)
     _, earlier_values = lax.scan(interval, final, pairs, length=len(ctx.times) - 1, reverse=True)
     return jnp.concatenate([earlier_values, final[None]], axis=0)
+
+
+# Below this many grid-point updates a solve takes well under a second and
+# reports no progress, so a short run carries no callback at all.
+PROGRESS_MIN_UPDATES = 2e8
+
+
+def _progress_reporter(ctx):
+    """A host callback done -> ctx.progress(solve, done, total), or None if not worth it."""
+    if ctx.progress is None:
+        return None
+    total = len(ctx.times) - 1
+    stages = int(ctx.integrator[-1])
+    if ctx.grid.size * ctx.substeps * total * stages < PROGRESS_MIN_UPDATES:
+        return None
+    solve = ctx.count_solve()
+    # intervals run from the last (i = total - 1) to the first (i = 0)
+    return lambda index: ctx.progress(solve, total - int(index), total)
