@@ -12,9 +12,8 @@ pass pipeline; types under the ideal backend, where every op is exact) and
 from __future__ import annotations
 
 import argparse
-import importlib
 import json
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -41,6 +40,7 @@ class Compiled:
     logic: str
     stages: Mapping[str, Program]
     verdicts: Mapping[str, Verdict] = field(default_factory=dict)
+    allow_over: bool = False
 
     @property
     def ir(self) -> Program:
@@ -57,20 +57,21 @@ class Compiled:
     def accepted(self) -> dict[str, tuple[bool, tuple[str, ...]]]:
         return {name: (v.accepted, v.reasons) for name, v in self.verdicts.items()}
 
-    def run(self, **kwargs: Any) -> Any:
-        """Realize the accepted specs with the backend's runtime (`backends/<name>/run.py`)."""
-        rejected = [v.error for v in self.verdicts.values() if not v.accepted]
-        if rejected:
-            raise rejected[0]
-        try:
-            module = importlib.import_module(f".backends.{self.backend}.run", __package__)
-        except ModuleNotFoundError as err:
-            if err.name != f"{__package__}.backends.{self.backend}.run":
-                raise
-            raise CompileError(f"the {self.backend} backend cannot run programs in this build",
-                               self.spec_file.span, hint="use `pyspect check` or `pyspect ir`"
-                               ) from None
-        return module.run_compiled(self, **kwargs)
+    def run(self, backend: str | None = None, specs: Sequence[str] | None = None) -> Any:
+        """Generate the program and realize it: a `Realized` (spec name -> backend result).
+
+        `backend` other than the compiled one recompiles the same spec file for
+        it, so one spec runs on both: `compiled.run(backend="hz")`. A rejected
+        spec raises its CompileError.
+        """
+        if backend is not None and backend != self.backend:
+            names = [b.name for b in self.ir.blocks]
+            only = names[0] if len(names) == 1 else None
+            other = compile_spec(self.spec_file, backend, spec=only, allow_over=self.allow_over)
+            return other.run(specs=specs)
+        from .backends.execute import run_compiled
+
+        return run_compiled(self, specs)
 
 
 def compile_spec(source: str | SpecFile, backend: str = "hj", spec: str | None = None,
@@ -96,7 +97,7 @@ def compile_spec(source: str | SpecFile, backend: str = "hj", spec: str | None =
         error = CompileError(problem.message, problem.span, hint=problem.hint)
         verdicts = {n: Verdict(n, v.root, False, error) for n, v in verdicts.items()}
     stages = {"parsed": parsed, "lowered": lowered, "checked": checked}
-    return Compiled(spec_file, backend, opts, logic, stages, verdicts)
+    return Compiled(spec_file, backend, opts, logic, stages, verdicts, allow_over)
 
 
 def _option_text(value: Any) -> str:

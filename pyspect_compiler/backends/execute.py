@@ -44,12 +44,33 @@ def emit(compiled: Any, specs: Sequence[str] | None = None) -> str:
 
 @dataclass
 class Realized:
-    """The results of one realization, with how long each stage took."""
+    """The results of one realization (spec name -> result), with how long each stage took.
+
+    It reads as a mapping (`realized["safe"]`); with a single spec it also
+    answers that spec's queries directly: `realized.fraction()`, `.contains(...)`,
+    `.at(t)`, `.save(path)`.
+    """
 
     results: dict[str, Any]
     emit_s: float
     realize_s: float
     source: str
+
+    def __getitem__(self, spec: str) -> Any:
+        return self.results[spec]
+
+    def __iter__(self):
+        return iter(self.results)
+
+    def __len__(self) -> int:
+        return len(self.results)
+
+    def __getattr__(self, name: str) -> Any:
+        results = self.__dict__.get("results", {})
+        if len(results) != 1 or name.startswith("_"):
+            example = next(iter(results), "NAME")
+            raise AttributeError(f"{name!r}: pick a spec first, e.g. realized[{example!r}]")
+        return getattr(next(iter(results.values())), name)
 
 
 def run_compiled(compiled: Any, specs: Sequence[str] | None = None) -> Realized:

@@ -1,3 +1,0 @@
-from ..execute import run_compiled
-
-__all__ = ["run_compiled"]
