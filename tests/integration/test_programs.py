@@ -201,3 +201,11 @@ def test_next_spec_matches_brute_force_near_its_boundary():
     truth = np.array([two_steps_lp(p) for p in points])
     assert 20 < truth.sum() < 230  # the sample straddles the boundary
     assert [result.contains(p) for p in points] == truth.tolist()
+
+
+def test_one_compiled_spec_runs_on_the_other_backend_through_the_api():
+    compiled = compile_spec(DI, backend="hj", spec="safe", options=SMALL_HJ)
+    on_hz = compiled.run(backend="hz")
+    assert list(on_hz) == ["safe"]
+    assert on_hz.sizes() == (242, 0, 160)  # a single spec answers directly
+    assert on_hz.contains({"x": 0.0, "v": 0.0}) and not on_hz.contains({"x": 49.0, "v": 9.0})
