@@ -10,8 +10,7 @@ from ..diagnostics import CompileError, Span
 from . import ast
 from .formulas import FormulaRules, check_prop_cycles, resolve_formula
 from .resolve import predicate_scope, resolve_file
-from .syntax import parse_tree
-from .transform import to_ast
+from .syntax import parse_ast
 
 __all__ = ["ast", "parse", "parse_file", "parse_formula", "parse_text", "read_spec"]
 
@@ -48,7 +47,7 @@ def parse_file(path: str | os.PathLike) -> ast.SpecFile:
 def parse_text(text: str, filename: str) -> ast.SpecFile:
     """Parse and resolve spec text; every problem is a CompileError with a span."""
     def run() -> ast.SpecFile:
-        items = to_ast(parse_tree(text, filename), filename, text)
+        items = parse_ast(text, filename)
         return resolve_file(items, filename, text)
 
     return guard_depth(run, filename, text)
@@ -84,7 +83,7 @@ def parse_formula(text: str, props: Mapping[str, str | ast.Formula] | None = Non
                          next_error="X (next) is not in the logic ltl_ct")
 
     def run() -> ast.Formula:
-        return resolve_formula(to_ast(parse_tree(text, filename, "formula_text"), filename, text),
+        return resolve_formula(parse_ast(text, filename, "formula_text"),
                                scope, rules)
 
     return guard_depth(run, filename, text)
@@ -94,7 +93,7 @@ def prop_body(name: str, body: str | ast.Formula) -> ast.Formula:
     if not isinstance(body, str):
         return body
     file = f"<prop {name}>"
-    return guard_depth(lambda: to_ast(parse_tree(body, file, "formula_text"), file, body),
+    return guard_depth(lambda: parse_ast(body, file, "formula_text"),
                        file, body)
 
 

@@ -14,6 +14,7 @@ from lark import Lark, Tree
 from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput, UnexpectedToken
 
 from ..diagnostics import CompileError, Span
+from .inline import InlineAst, named_terminals
 
 # Terminals whose presence in the expected set identifies what the parser wanted.
 FORMULA_STARTERS = {"BANG", "NOT", "G", "LBRACE"}
@@ -39,17 +40,30 @@ class NamesEverywhere:
         return stream
 
 
+def grammar_text() -> str:
+    return resources.files("pyspect_compiler.grammars").joinpath("spec.lark").read_text("utf-8")
+
+
+def lalr(**options) -> Lark:
+    """An LALR parser of spec.lark (strict: any grammar conflict or terminal collision is an
+    error). `cache=True` stores the built tables in the temp dir keyed by the grammar's
+    hash: building them (with the strict checks) takes ~1 s, loading ~30 ms."""
+    return Lark(grammar_text(), parser="lalr", lexer="contextual", strict=True,
+                start=["start", "formula_text", "override_value"], maybe_placeholders=True,
+                postlex=NamesEverywhere(), cache=True, **options)
+
+
 @cache
 def spec_parser() -> Lark:
-    """The LALR parser (strict: any grammar conflict or terminal collision is an error).
+    """The parser that builds a Lark tree with positions (for `to_ast`)."""
+    return lalr(propagate_positions=True)
 
-    `cache=True` stores the built tables in the temp dir keyed by the grammar's
-    hash: building them (with the strict checks) takes ~1 s, loading ~30 ms.
-    """
-    text = resources.files("pyspect_compiler.grammars").joinpath("spec.lark").read_text("utf-8")
-    return Lark(text, parser="lalr", lexer="contextual", strict=True, propagate_positions=True,
-                start=["start", "formula_text", "override_value"], maybe_placeholders=True,
-                postlex=NamesEverywhere(), cache=True)
+
+@cache
+def ast_parser() -> tuple[Lark, InlineAst]:
+    """The parser that builds the AST as it reduces (frontend/inline.py): the fast path."""
+    callbacks = InlineAst(named_terminals(grammar_text()))
+    return lalr(keep_all_tokens=True, transformer=callbacks), callbacks
 
 
 def parse_tree(text: str, file: str, start: str = "start") -> Tree:
@@ -58,6 +72,19 @@ def parse_tree(text: str, file: str, start: str = "start") -> Tree:
         return spec_parser().parse(text, start=start)
     except UnexpectedInput as err:
         raise syntax_error(err, text, file) from None
+
+
+def parse_ast(text: str, file: str, start: str = "start") -> object:
+    """What `to_ast(parse_tree(text, file, start), file, text)` returns, without the tree."""
+    parser, callbacks = ast_parser()
+
+    def run():
+        try:
+            return parser.parse(text, start=start)
+        except UnexpectedInput as err:
+            raise syntax_error(err, text, file) from None
+
+    return callbacks.run(run, file, text)
 
 
 def syntax_error(err: UnexpectedInput, text: str, file: str) -> CompileError:
@@ -143,7 +170,7 @@ def terminal_text(name: str) -> str:
     if name in WORDS:
         return WORDS[name]
     try:
-        pattern = spec_parser().get_terminal(name).pattern
+        pattern = ast_parser()[0].get_terminal(name).pattern
     except KeyError:
         return name
     return repr(pattern.value) if pattern.type == "str" else name.lower()

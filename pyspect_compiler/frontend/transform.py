@@ -13,7 +13,7 @@ import json
 import math
 from typing import NamedTuple
 
-from lark import Token, Transformer, Tree, v_args
+from lark import Token, Transformer, Tree
 
 from ..diagnostics import CompileError, Span
 from . import ast as A
@@ -78,29 +78,30 @@ def as_expr(node: object) -> A.Expr:
                        hint="arithmetic (+ - * / ^, functions) works on numbers and variables only")
 
 
-@v_args(meta=True, inline=True)
-class ToAst(Transformer):
-    """Builds AST nodes; `file` and `source` go into every span."""
+class AstBuilder:
+    """Builds AST nodes: one public method per grammar rule (or alias), called with the
+    rule's position (`meta`: anything with Lark's 1-based line/column/end_line/end_column)
+    and its children (named tokens and built values; anonymous tokens dropped).
+    `file` and `source` go into every span."""
 
     def __init__(self, file: str, source: str) -> None:
-        super().__init__()
         self.file = file
         self.source = source
 
-    def span(self, item: object) -> Span:
+    def _span(self, item: object) -> Span:
         """The span of a token or of a rule's meta (both carry Lark's 1-based positions)."""
         return Span(self.file, item.line, item.column, item.end_line, item.end_column,
                     self.source)
 
     # ------------------------------------------------------------ arithmetic
     def number(self, meta, tok):
-        return A.Num(parse_number(tok, self.span(tok)), self.span(meta))
+        return A.Num(parse_number(tok, self._span(tok)), self._span(meta))
 
     def name(self, meta, tok):
-        return A.Name(str(tok), self.span(meta))
+        return A.Name(str(tok), self._span(meta))
 
     def _bin(self, op, meta, left, right):
-        return A.BinOp(op, as_expr(left), as_expr(right), self.span(meta))
+        return A.BinOp(op, as_expr(left), as_expr(right), self._span(meta))
 
     def add(self, meta, left, right):
         return self._bin("+", meta, left, right)
@@ -118,37 +119,37 @@ class ToAst(Transformer):
         return self._bin("^", meta, left, right)
 
     def neg(self, meta, operand):
-        return A.Neg(as_expr(operand), self.span(meta))
+        return A.Neg(as_expr(operand), self._span(meta))
 
     def call(self, meta, func, *args):
         exprs = tuple(as_expr(a) for a in args if a is not None)
-        return A.Call(str(func), exprs, self.span(meta))
+        return A.Call(str(func), exprs, self._span(meta))
 
     # ------------------------------------------------------------ predicates
     def interval(self, meta, lo, hi):
-        return (as_expr(lo), as_expr(hi), self.span(meta))
+        return (as_expr(lo), as_expr(hi), self._span(meta))
 
     def in_interval(self, meta, expr, interval):
         lo, hi, _ = interval
-        return A.InInterval(as_expr(expr), lo, hi, self.span(meta))
+        return A.InInterval(as_expr(expr), lo, hi, self._span(meta))
 
     def compare(self, meta, *items):
         terms = tuple(as_expr(x) for x in items[0::2])
         ops = tuple(str(op) for op in items[1::2])
-        return A.Compare(terms, ops, self.span(meta))
+        return A.Compare(terms, ops, self._span(meta))
 
     # -------------------------------------------------------------- formulas
     def true(self, meta):
-        return A.TrueF(self.span(meta))
+        return A.TrueF(self._span(meta))
 
     def false(self, meta):
-        return A.FalseF(self.span(meta))
+        return A.FalseF(self._span(meta))
 
     def set_literal(self, meta, body):
-        return A.SetLiteral(as_formula(body), self.span(meta))
+        return A.SetLiteral(as_formula(body), self._span(meta))
 
     def _unary(self, op, meta, op_span, arg):
-        return A.Unary(op, as_formula(arg), self.span(meta), op_span)
+        return A.Unary(op, as_formula(arg), self._span(meta), op_span)
 
     def not_(self, meta, op, arg):
         return self._unary("not", meta, op, arg)
@@ -163,7 +164,7 @@ class ToAst(Transformer):
         return self._unary("X", meta, op, arg)
 
     def _binary(self, op, meta, left, op_span, right):
-        return A.Binary(op, as_formula(left), as_formula(right), self.span(meta), op_span)
+        return A.Binary(op, as_formula(left), as_formula(right), self._span(meta), op_span)
 
     def implies(self, meta, left, op, right):
         return self._binary("implies", meta, left, op, right)
@@ -188,7 +189,7 @@ class ToAst(Transformer):
 
     # ----------------------------------------------------- operator spellings
     def _op_span(self, meta):
-        return self.span(meta)
+        return self._span(meta)
 
     not_op = always_op = eventually_op = next_op = _op_span
     implies_op = iff_op = or_op = and_op = _op_span
@@ -196,10 +197,10 @@ class ToAst(Transformer):
 
     # ---------------------------------------------------------- option values
     def number_value(self, meta, tok):
-        return parse_option_number(tok, self.span(tok), negative=False)
+        return parse_option_number(tok, self._span(tok), negative=False)
 
     def negative_number_value(self, meta, tok):
-        return parse_option_number(tok, self.span(tok), negative=True)
+        return parse_option_number(tok, self._span(tok), negative=True)
 
     def ident_value(self, meta, tok):
         return str(tok)
@@ -208,7 +209,7 @@ class ToAst(Transformer):
         try:
             return json.loads(str(tok))
         except ValueError:
-            raise CompileError("malformed string escape", self.span(tok),
+            raise CompileError("malformed string escape", self._span(tok),
                                hint='use JSON escapes such as \\" or \\n') from None
 
     def true_value(self, meta):
@@ -225,31 +226,31 @@ class ToAst(Transformer):
 
     # ----------------------------------------------------------- declarations
     def option(self, meta, key, value):
-        return A.Option(str(key), value, self.span(meta)), self.span(key)
+        return A.Option(str(key), value, self._span(meta)), self._span(key)
 
     def logic_decl(self, meta, name):
-        return LogicItem(str(name), self.span(name), self.span(meta))
+        return LogicItem(str(name), self._span(name), self._span(meta))
 
     def const_decl(self, meta, name, expr):
-        return Declared(A.ConstDecl(str(name), as_expr(expr), math.nan, self.span(meta)),
-                        self.span(name))
+        return Declared(A.ConstDecl(str(name), as_expr(expr), math.nan, self._span(meta)),
+                        self._span(name))
 
     def prop_decl(self, meta, name, body):
-        return Declared(A.PropDecl(str(name), as_formula(body), self.span(meta)), self.span(name))
+        return Declared(A.PropDecl(str(name), as_formula(body), self._span(meta)), self._span(name))
 
     def spec_decl(self, meta, name, body):
-        return Declared(A.SpecDecl(str(name), as_formula(body), self.span(meta)), self.span(name))
+        return Declared(A.SpecDecl(str(name), as_formula(body), self._span(meta)), self._span(name))
 
     def horizon_decl(self, meta, expr):
-        return HorizonItem(as_expr(expr), self.span(meta))
+        return HorizonItem(as_expr(expr), self._span(meta))
 
     def backend_decl(self, meta, name, *options):
-        return BackendItem(str(name), self.span(name), options, self.span(meta))
+        return BackendItem(str(name), self._span(name), options, self._span(meta))
 
     def _var(self, role, meta, name, interval, periodic=None):
         lo, hi, _ = interval
         return Declared(A.VarDecl(str(name), role, math.nan, math.nan, periodic is not None,
-                                  self.span(meta), lo, hi), self.span(name))
+                                  self._span(meta), lo, hi), self._span(name))
 
     def state_decl(self, meta, name, interval, periodic=None):
         return self._var("state", meta, name, interval, periodic)
@@ -261,13 +262,13 @@ class ToAst(Transformer):
         return self._var("disturbance", meta, name, interval)
 
     def ode(self, meta, name, rhs):
-        return A.Equation(str(name), "'", as_expr(rhs), self.span(meta)), self.span(name)
+        return A.Equation(str(name), "'", as_expr(rhs), self._span(meta)), self._span(name)
 
     def difference(self, meta, name, rhs):
-        return A.Equation(str(name), "+", as_expr(rhs), self.span(meta)), self.span(name)
+        return A.Equation(str(name), "+", as_expr(rhs), self._span(meta)), self._span(name)
 
     def system_decl(self, meta, name, *items):
-        return SystemItem(str(name), self.span(name), items, self.span(meta))
+        return SystemItem(str(name), self._span(name), items, self._span(meta))
 
     def start(self, meta, *items):
         return items
@@ -287,6 +288,22 @@ def parse_option_number(tok: Token, span: Span, negative: bool) -> int | float:
     text = str(tok)
     value: int | float = int(text) if text.isdigit() else parse_number(tok, span)
     return -value if negative else value
+
+
+RULES = tuple(name for name in vars(AstBuilder) if not name.startswith("_"))
+
+
+class ToAst(Transformer):
+    """An AstBuilder over a whole Lark tree (the `--set` values' path)."""
+
+    def __init__(self, file: str, source: str) -> None:
+        super().__init__()
+        self.builder = AstBuilder(file, source)
+
+    def __default__(self, data, children, meta):
+        if data not in RULES:
+            return Tree(data, children, meta)
+        return getattr(self.builder, data)(meta, *children)
 
 
 def to_ast(tree: Tree, file: str, source: str) -> object:
