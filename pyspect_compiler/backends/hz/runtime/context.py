@@ -18,14 +18,49 @@ from .zonotope import HybridZonotope, box_set
 REDUCTIONS = ("exact", "none", "under")
 
 
-@dataclass(eq=False)
-class Tube:
-    """Sat_k for k = 0..N; `sets[k]` is the set at step k (time k * dt)."""
+@dataclass(frozen=True, eq=False)
+class UntilOrigin:
+    """Where a tube came from: until_d(T, C) with a static target T and constraint C.
 
-    sets: list[HybridZonotope]
+    always_d recognizes it: G (C U T) is then a plain Pre chain (temporal.py)."""
+
+    target: HybridZonotope
+    constraint: HybridZonotope
+
+
+class Tube:
+    """Sat_k for k = 0..N; `sets[k]` is the set at step k (time k * dt).
+
+    A tube may be built lazily: `build` is called once, on the first access to
+    `sets`, so an op that recognizes the tube's `origin` (and builds its own,
+    smaller equivalent) never pays for the tube itself.
+    """
+
+    def __init__(self, sets: list[HybridZonotope] | None = None, *,
+                 build: Callable[[], list[HybridZonotope]] | None = None,
+                 length: int | None = None, origin: UntilOrigin | None = None) -> None:
+        if (sets is None) == (build is None):
+            raise ValueError("a Tube needs either its sets or a build function")
+        if sets is None and length is None:
+            raise ValueError("a lazily built Tube needs its length")
+        self._sets = sets
+        self._build = build
+        self._length = len(sets) if sets is not None else int(length)
+        self.origin = origin
+
+    @property
+    def sets(self) -> list[HybridZonotope]:
+        if self._sets is None:
+            self._sets = self._build()
+            self._build = None
+        return self._sets
+
+    @property
+    def is_built(self) -> bool:
+        return self._sets is not None
 
     def __len__(self) -> int:
-        return len(self.sets)
+        return self._length
 
 
 Value = HybridZonotope | Tube

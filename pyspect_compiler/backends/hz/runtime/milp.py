@@ -40,10 +40,28 @@ def _solve(Z: HybridZonotope, A: sp.csr_array, b: np.ndarray, cost: np.ndarray):
         return linprog(cost, A_eq=A, b_eq=b, bounds=np.column_stack([lo, hi]), method="highs")
     integrality = np.concatenate([np.zeros(Z.ngc), np.ones(Z.ngb)])
     cons = [LinearConstraint(A, b, b)] if A.shape[0] else []
-    # HiGHS' MIP presolve (scipy 1.17) wrongly reports some of these feasible
-    # problems infeasible (tests/hz/test_temporal.py::test_until_against_lp), so it is off.
-    return milp(cost, constraints=cons, integrality=integrality, bounds=Bounds(lo, hi),
-                options={"presolve": False})
+    # HiGHS (scipy 1.17) misreports some feasible problems of these sets infeasible,
+    # with presolve on (tests/hz/test_temporal.py::test_until_against_lp) and off
+    # (a 10-step G (q U p) over an until tube, tests/hz/test_always_until.py). A
+    # feasible answer carries a certificate, so an "infeasible" gets a second opinion
+    # with presolve on, kept only if its solution checks.
+    res = milp(cost, constraints=cons, integrality=integrality, bounds=Bounds(lo, hi),
+               options={"presolve": False})
+    if res.status == _INFEASIBLE:
+        retry = milp(cost, constraints=cons, integrality=integrality, bounds=Bounds(lo, hi))
+        if retry.status == _FEASIBLE and _certifies(retry.x, A, b, Z.ngc):
+            return retry
+    return res
+
+
+def _certifies(x: np.ndarray, A: sp.csr_array, b: np.ndarray, ngc: int, tol: float = 1e-6
+               ) -> bool:
+    """x satisfies A x = b, its bounds and integrality (up to a solver's tolerance)."""
+    w = x[ngc:]
+    scale = 1.0 + (float(np.max(np.abs(b))) if len(b) else 0.0)
+    residual = float(np.max(np.abs(A @ x - b))) if A.shape[0] else 0.0
+    return bool(residual <= tol * scale and np.all(np.abs(w - np.round(w)) <= tol)
+                and np.all(np.abs(x) <= 1.0 + tol) and np.all(w >= -tol))
 
 
 def is_empty(Z: HybridZonotope) -> bool:

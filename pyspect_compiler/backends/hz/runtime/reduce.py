@@ -36,12 +36,17 @@ def _pack(A, G, b, c, ngc: int, box=None) -> HybridZonotope:
                           Vec.of(b), box=box)
 
 
+def _implied(row_abs: np.ndarray, b_row: np.ndarray, row_sum: np.ndarray) -> np.ndarray:
+    """Entries |a_ij| of row i whose factor's box [-1, 1] row i implies (see the docstring)."""
+    return ((np.abs(b_row) + row_sum - row_abs <= row_abs)
+            & (row_abs > 1e-12 * np.maximum(row_sum, 1.0)))
+
+
 def _pick_pairs(A: sp.csr_array, b: np.ndarray, ngc: int) -> list[tuple[int, int]]:
     absA = abs(A)
     row_sum = np.asarray(absA.sum(axis=1)).reshape(-1)
     coo = sp.coo_array(absA)
-    ok = (coo.col < ngc) & (np.abs(b[coo.row]) + row_sum[coo.row] - coo.data <= coo.data)
-    ok &= coo.data > 1e-12 * np.maximum(row_sum[coo.row], 1.0)
+    ok = (coo.col < ngc) & _implied(coo.data, b[coo.row], row_sum[coo.row])
     cand_rows, cand_cols = coo.row[ok], coo.col[ok]
     if len(cand_rows) == 0:
         return []
@@ -78,7 +83,7 @@ def _eliminate(A, G, b, c, pairs):
 
 def reduce_exact(Z: HybridZonotope, rounds: int = 20) -> HybridZonotope:
     """An equal set with no more factors or rows."""
-    if Z.known_empty or Z.box is not None:
+    if Z.known_empty or Z.box is not None or _nothing_to_remove(Z):
         return Z
     A, G, b, c = _unpack(Z)
     ngc = Z.ngc
@@ -95,6 +100,35 @@ def reduce_exact(Z: HybridZonotope, rounds: int = 20) -> HybridZonotope:
     if empty:
         return empty_set(Z.n)
     return _pack(A, G, b, c, ngc)
+
+
+def _summed(blk: Blocks) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """A block's COO entries with duplicates summed and zeros dropped."""
+    rows, cols, vals = blk.coo()
+    keys, inv = np.unique(rows * max(blk.shape[1], 1) + cols, return_inverse=True)
+    vals = np.bincount(inv.reshape(-1), weights=vals, minlength=len(keys))
+    nz = vals != 0
+    width = max(blk.shape[1], 1)
+    return keys[nz] // width, keys[nz] % width, vals[nz]
+
+
+def _nothing_to_remove(Z: HybridZonotope) -> bool:
+    """True when one pass of reduce_exact would find no unused factor, no zero row and
+    no implied bound: the same tests on the raw entries, without building the matrices."""
+    (rc, cc, vc), (rb, cb, vb) = _summed(Z.Ac), _summed(Z.Ab)
+    nc, ngc, ngb = Z.nc, Z.ngc, Z.ngb
+    rows_used = np.bincount(np.concatenate([rc, rb]), minlength=nc) > 0
+    used_c = np.bincount(cc, minlength=ngc) > 0
+    used_b = np.bincount(cb, minlength=ngb) > 0
+    used_c[_summed(Z.Gc)[1]] = True
+    used_b[_summed(Z.Gb)[1]] = True
+    if not (rows_used.all() and used_c.all() and used_b.all()):
+        return False
+    abs_c = np.abs(vc)
+    row_sum = np.bincount(rc, weights=abs_c, minlength=nc) + \
+        np.bincount(rb, weights=np.abs(vb), minlength=nc)
+    b = Z.b.dense()
+    return not _implied(abs_c, b[rc], row_sum[rc]).any()
 
 
 def _drop_unused(A, G, b, ngc):

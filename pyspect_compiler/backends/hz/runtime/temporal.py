@@ -12,6 +12,16 @@ step): core_k embeds core_{k+1}, T_k switched on by "stop here" and C_k, U
 switched on by "continue", with a binary alpha_k = "core_k is active". A
 dormant core has output 0 and trivially satisfiable rows, so the chain grows by
 O(|T_k| + |C_k| + n + m) per step and stays exact.
+
+G over an until tube would intersect each step's until set (which embeds the
+whole rest of its chain) with Pre of the next: O(N^2). When T and C are static
+(the until is final-forcing, DESIGN §5) the tube remembers its origin and
+always_d uses the exact identity
+    Sat_k(G (C U T)) = S_k,  S_N = T,  S_k = (C ∪ T) ∩ Pre(S_{k+1}):
+a trace with C or T at every step and T at N satisfies C U T from every step
+(take the first later T), and G (C U T) needs C or T at each step and, at N,
+Sat_N(C U T) = T. So G F p is the plain Pre chain of G with p only at the end.
+The until tube itself is built lazily, only if something else reads it.
 """
 
 from __future__ import annotations
@@ -19,7 +29,8 @@ from __future__ import annotations
 import numpy as np
 
 from .assembly import Affine, Builder, add_switchable
-from .context import HZContext, Tube, Value, at_step
+from .context import HZContext, Tube, UntilOrigin, Value, at_step
+from .ops import union
 from .zonotope import Blocks, HybridZonotope, Vec, empty_set
 
 
@@ -86,11 +97,38 @@ def pre(ctx: HZContext, target: Value, strong: bool) -> Value:
 
 def always_d(ctx: HZContext, constraint: Value) -> Value:
     """G: Sat_N = C_N; Sat_k = C_k ∩ Pre(Sat_{k+1}) = Pre(Sat_{k+1}; C_k)."""
+    if isinstance(constraint, Tube) and constraint.origin is not None and ctx.tubes:
+        return _always_until(ctx, constraint.origin)
     N = ctx.steps
     sets: list[HybridZonotope] = [at_step(constraint, N)] * (N + 1)
     for k in range(N - 1, -1, -1):
         sets[k] = pre_step(ctx, sets[k + 1], at_step(constraint, k))
     return _finish(ctx, sets)
+
+
+def _always_until(ctx: HZContext, origin: UntilOrigin) -> Tube:
+    """G (C U T), static T and C: S_N = T, S_k = Pre(S_{k+1}; C ∪ T) (module docstring)."""
+    stay = _union_covering(ctx, origin.constraint, origin.target)
+    N = ctx.steps
+    sets: list[HybridZonotope] = [origin.target] * (N + 1)
+    for k in range(N - 1, -1, -1):
+        sets[k] = pre_step(ctx, sets[k + 1], stay)
+    return Tube(sets)
+
+
+def _union_covering(ctx: HZContext, C: HybridZonotope, T: HybridZonotope) -> HybridZonotope:
+    """C ∪ T, without a union (and its binary) where T ⊆ C or C ⊆ T is known structurally."""
+    if C is ctx.state_box or C is T or T.known_empty or _box_inside(T, C):
+        return C                          # every set lies in the state box
+    if T is ctx.state_box or C.known_empty or _box_inside(C, T):
+        return T
+    return union(C, T)
+
+
+def _box_inside(inner: HybridZonotope, outer: HybridZonotope) -> bool:
+    if inner.box is None or outer.box is None:
+        return False
+    return bool(np.all(inner.box[0] >= outer.box[0]) and np.all(inner.box[1] <= outer.box[1]))
 
 
 def _switch_on(core: HybridZonotope) -> HybridZonotope:
@@ -139,10 +177,18 @@ def _until_core(ctx: HZContext, nxt: HybridZonotope | None, T: HybridZonotope,
 
 def until_d(ctx: HZContext, target: Value, constraint: Value) -> Value:
     """U: Sat_N = T_N; Sat_k = T_k ∪ (C_k ∩ Pre(Sat_{k+1}))."""
+    if not ctx.tubes:
+        return _until_sets(ctx, target, constraint)[0]
+    static = not isinstance(target, Tube) and not isinstance(constraint, Tube)
+    return Tube(build=lambda: _until_sets(ctx, target, constraint), length=ctx.steps + 1,
+                origin=UntilOrigin(target, constraint) if static else None)
+
+
+def _until_sets(ctx: HZContext, target: Value, constraint: Value) -> list[HybridZonotope]:
     N = ctx.steps
     sets: list[HybridZonotope] = [at_step(target, N)] * (N + 1)
     core = _until_core(ctx, None, at_step(target, N), at_step(constraint, N))
     for k in range(N - 1, -1, -1):
         core = _until_core(ctx, core, at_step(target, k), at_step(constraint, k))
         sets[k] = _switch_on(core)
-    return _finish(ctx, sets)
+    return sets
