@@ -21,16 +21,15 @@ from .ops import OPS
 from .typing import IDEAL, TypingContext, infer, structural_type
 
 
-def _order(value: Value) -> int:
-    return int(value.name[1:])  # provisional names are "#<index>"
-
-
 class Builder:
+    """Dicts here are keyed by value *names* (unique in a builder): a str hashes in C,
+    a Value would call its Python `__hash__` millions of times per pipeline."""
+
     def __init__(self, ctx: TypingContext | None = IDEAL, hashcons: bool = False) -> None:
         self.ctx = ctx
         self.hashcons = hashcons
-        self._defs: dict[Value, Instr] = {}
-        self._hints: dict[Value, str] = {}
+        self._defs: dict[str, Instr] = {}
+        self._hints: dict[str, str] = {}
         self._keys: dict[tuple, Value] = {}
         self._blocks: list[tuple[str, str, str, list[Instr], Value, Span]] = []
         self._current: list[Instr] | None = None
@@ -54,7 +53,8 @@ class Builder:
         opdef = OPS[op]
         if self.hashcons:
             # n-ary ops are commutative: operands in any order are the same set
-            key = (op, tuple(sorted(operands, key=_order)) if opdef.nary else operands, attrs)
+            names = tuple(v.name for v in operands)
+            key = (op, tuple(sorted(names)) if opdef.nary else names, attrs)
             found = self._keys.get(key)
             if found is not None:
                 self.suggest_name(found, hint)
@@ -64,13 +64,15 @@ class Builder:
         if self.ctx is None:
             ty = structural_type(opdef, attrs, operands)
         else:
-            ty, _ = infer(self.ctx, op, dict(attrs), operands, self._defs.__getitem__)
-        value = Value(f"#{len(self._defs)}", ty)
-        self._defs[value] = Instr(value, op, operands, attrs, span)
-        self._current.append(self._defs[value])
+            ty, _ = infer(self.ctx, op, dict(attrs), operands, self.defn)
+        name = f"#{len(self._defs)}"
+        value = Value(name, ty)
+        instr = self._defs[name] = Instr(value, op, operands, attrs, span)
+        self._current.append(instr)
         if self.hashcons:
             self._keys[key] = value
-        self.suggest_name(value, hint)
+        if hint:
+            self.suggest_name(value, hint)
         return value
 
     def emit_nary(self, op: str, operands: list[Value], span: Span = UNKNOWN_SPAN,
@@ -82,41 +84,43 @@ class Builder:
         return self.emit(op, tuple(operands), (), span, hint)
 
     def suggest_name(self, value: Value, hint: str | None) -> None:
-        if hint and not hint[0].isdigit() and value not in self._hints:
-            self._hints[value] = hint
+        if hint and not hint[0].isdigit() and value.name not in self._hints:
+            self._hints[value.name] = hint
 
     def defn(self, value: Value) -> Instr:
-        return self._defs[value]
+        return self._defs[value.name]
 
     def attrs_of(self, value: Value) -> dict[str, Any]:
-        return self._defs[value].attr_dict
+        return self._defs[value.name].attr_dict
 
     # ------------------------------------------------------------ output
 
     def program(self) -> Program:
+        """The program with final names (a structurally typed one is marked canonical:
+        rebuilding it unchanged gives it back, which lets a pass that changes nothing
+        return its input)."""
         names = self._final_names()
-        renamed: dict[Value, Value] = {}
+        renamed: dict[str, Value] = {}
         blocks = []
         for name, logic, backend, instrs, root, span in self._blocks:
             out = []
             for i in instrs:
-                result = Value(names[i.result], i.result.type)
-                renamed[i.result] = result
-                out.append(Instr(result, i.op, tuple(renamed[v] for v in i.operands),
+                result = renamed[i.result.name] = Value(names[i.result.name], i.result.type)
+                out.append(Instr(result, i.op, tuple([renamed[v.name] for v in i.operands]),
                                  i.attrs, i.span))
-            blocks.append(SpecBlock(name, logic, backend, tuple(out), renamed[root], span))
-        self.final = renamed
-        return Program(tuple(blocks))
+            blocks.append(SpecBlock(name, logic, backend, tuple(out), renamed[root.name], span))
+        return Program(tuple(blocks), canonical=self.ctx is None)
 
-    def _final_names(self) -> dict[Value, str]:
-        names: dict[Value, str] = {}
+    def _final_names(self) -> dict[str, str]:
+        names: dict[str, str] = {}
         taken: set[str] = set()
         counter = 0
+        hints = self._hints
         for _, _, _, instrs, _, _ in self._blocks:
             for i in instrs:
-                hint = self._hints.get(i.result)
+                hint = hints.get(i.result.name)
                 if hint is None:
-                    names[i.result] = str(counter)
+                    names[i.result.name] = str(counter)
                     counter += 1
                     continue
                 name, k = hint, 0
@@ -124,5 +128,5 @@ class Builder:
                     k += 1
                     name = f"{hint}.{k}"
                 taken.add(name)
-                names[i.result] = name
+                names[i.result.name] = name
         return names

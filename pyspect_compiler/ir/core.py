@@ -64,6 +64,9 @@ class SpecBlock:
 @dataclass(frozen=True)
 class Program:
     blocks: tuple[SpecBlock, ...]
+    # made by a Builder without a typing context: names and types are what rebuilding it
+    # unchanged gives, so a pass that changes nothing may return it as it is
+    canonical: bool = field(default=False, compare=False, repr=False)
 
     def instrs(self) -> Iterator[Instr]:
         for block in self.blocks:

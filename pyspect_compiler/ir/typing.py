@@ -36,6 +36,9 @@ class TypingContext:
 IDEAL = TypingContext()
 
 
+_TIMED_ATTRS = ("halfspace", "prop")  # the ops whose attributes may mention `t`
+
+
 def attrs_mention_time(op_name: str, attrs: dict) -> bool:
     if op_name == "halfspace":
         return any(v == "t" for v, _ in attrs["coeffs"])
@@ -47,9 +50,13 @@ def attrs_mention_time(op_name: str, attrs: dict) -> bool:
 
 def structural_type(opdef, attrs: tuple, operands: tuple) -> SetType:
     """Kind and time dependence only (every direction exact): what passes need."""
-    temporal = opdef.temporal or any(v.type.kind == TEMPORAL for v in operands)
-    varying = any(v.type.varying for v in operands) or (
-        bool(attrs) and attrs_mention_time(opdef.name, dict(attrs)))
+    temporal, varying = opdef.temporal, False
+    for v in operands:  # a plain loop: this runs for every instruction of every pass
+        ty = v.type
+        temporal = temporal or ty.kind == TEMPORAL
+        varying = varying or ty.varying
+    if not varying and attrs and opdef.name in _TIMED_ATTRS:
+        varying = attrs_mention_time(opdef.name, dict(attrs))
     return _TYPES[temporal, varying]
 
 

@@ -38,20 +38,20 @@ def rebuild(program: Program, rewrite: Rewrite = copy, hashcons: bool = False,
             blocks: Callable[[str], bool] | None = None) -> Program:
     """Apply `rewrite` to every instruction (of the blocks selected by `blocks`; others copy)."""
     b = Builder(ctx=None, hashcons=hashcons)
-    env: dict[Value, Any] = {}
+    env: dict[str, Any] = {}  # old value's name -> what stands for it now
     for block in program.blocks:
         b.begin_block(block.name, block.logic, block.backend, block.span)
         fn = rewrite if blocks is None or blocks(block.logic) else copy
         for instr in block.instrs:
-            new = fn(b, instr, tuple(env[v] for v in instr.operands))
+            new = fn(b, instr, tuple([env[v.name] for v in instr.operands]))
             if isinstance(new, Value):
                 b.suggest_name(new, hint_of(instr.result))
-            env[instr.result] = new
-        b.end_block(env[block.root])
+            env[instr.result.name] = new
+        b.end_block(env[block.root.name])
     return b.program()
 
 
 def hint_of(value: Value) -> str | None:
     """A value's carried name: `p` for `%p` and `%p.2`; None for numbered values."""
-    name = value.name.split(".")[0]
+    name = value.name.partition(".")[0]
     return None if name[:1].isdigit() else name

@@ -39,14 +39,20 @@ def _lowering(logic: str):
     return rewrite
 
 
+def _lower(program: Program, logic: str) -> Program:
+    if program.canonical and all(b.logic != logic for b in program.blocks):
+        return program  # no spec of this logic: rebuilding would copy it as it is
+    return rebuild(program, _lowering(logic), blocks=lambda block_logic: block_logic == logic)
+
+
 @register("lower-ltl-ct")
 def lower_ltl_ct(program: Program) -> Program:
-    return rebuild(program, _lowering("ltl_ct"), blocks=lambda logic: logic == "ltl_ct")
+    return _lower(program, "ltl_ct")
 
 
 @register("lower-ltl")
 def lower_ltl(program: Program) -> Program:
-    return rebuild(program, _lowering("ltl"), blocks=lambda logic: logic == "ltl")
+    return _lower(program, "ltl")
 
 
 @register("lower-logic")

@@ -76,6 +76,8 @@ def _negated_operands(instr: Instr) -> tuple[Value, ...]:
 
 @register("nnf")
 def nnf(program: Program) -> Program:
+    if program.canonical and not any(i.op == "tl.not" for i in program.instrs()):
+        return program  # nothing to negate: rebuilding would copy it as it is
     state: dict[int, Negator] = {}
 
     def rewrite(b: Builder, instr: Instr, operands: tuple[Value, ...]) -> Value:
