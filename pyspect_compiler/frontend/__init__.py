@@ -9,6 +9,7 @@ from pathlib import Path
 from ..diagnostics import CompileError, Span
 from . import ast
 from .formulas import FormulaRules, check_prop_cycles, resolve_formula
+from .gc_pause import gc_paused
 from .resolve import predicate_scope, resolve_file
 from .syntax import parse_ast
 
@@ -50,7 +51,8 @@ def parse_text(text: str, filename: str) -> ast.SpecFile:
         items = parse_ast(text, filename)
         return resolve_file(items, filename, text)
 
-    return guard_depth(run, filename, text)
+    with gc_paused():
+        return guard_depth(run, filename, text)
 
 
 def guard_depth(run, filename: str, text: str):

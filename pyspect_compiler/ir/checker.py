@@ -14,6 +14,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from ..diagnostics import CompileError
+from ..frontend.gc_pause import gc_paused
 from .approx import Approx
 from .core import Instr, Program, SpecBlock, Value
 from .printer import format_instr
@@ -57,8 +58,9 @@ def retype(program: Program, ctx: TypingContext) -> tuple[Program, dict[Value, s
 
 def check(program: Program, ctx: TypingContext,
           allow_over: bool = False) -> tuple[Program, dict[str, Verdict]]:
-    typed, reasons = retype(program, ctx)
-    verdicts = {b.name: _verdict(typed, b, reasons, ctx, allow_over) for b in typed.blocks}
+    with gc_paused():
+        typed, reasons = retype(program, ctx)
+        verdicts = {b.name: _verdict(typed, b, reasons, ctx, allow_over) for b in typed.blocks}
     return typed, verdicts
 
 

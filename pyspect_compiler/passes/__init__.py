@@ -10,6 +10,7 @@ runs the IR verifier after every pass (the tests always do).
 from __future__ import annotations
 
 from ..diagnostics import CompileError
+from ..frontend.gc_pause import gc_paused
 from ..ir.checker import retype
 from ..ir.core import Program
 from ..ir.typing import IDEAL
@@ -37,12 +38,13 @@ def parse_pipeline(text: str) -> list[tuple[str, Pass]]:
 
 def run_pipeline(program: Program, pipeline: str = DEFAULT_PIPELINE,
                  verify_each: bool = False) -> Program:
-    for name, fn in parse_pipeline(pipeline):
-        program = fn(program)
-        if verify_each:
-            verify(program, after=name)
-    # passes track kinds only; type the result's directions once, under the ideal backend
-    return retype(program, IDEAL)[0]
+    with gc_paused():
+        for name, fn in parse_pipeline(pipeline):
+            program = fn(program)
+            if verify_each:
+                verify(program, after=name)
+        # passes track kinds only; type the result's directions once, under the ideal backend
+        return retype(program, IDEAL)[0]
 
 
 __all__ = ["DEFAULT_PIPELINE", "REGISTRY", "default_pipeline", "parse_pipeline", "register",
