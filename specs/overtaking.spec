@@ -38,4 +38,4 @@ spec task = (!d & (right | left | switch)) U goal;
 
 horizon 15;
 
-backend hj { grid = [201, 11, 13, 31]; accuracy = first; time_samples = 31; }
+backend hj { grid = [201, 11, 13, 31]; accuracy = first; integrator = rk1; time_samples = 31; }  // first order in space and time, like hj_reachability's "low"
