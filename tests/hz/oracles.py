@@ -68,8 +68,12 @@ def lp_max_ray(Au: np.ndarray, Az: np.ndarray, rhs: np.ndarray, direction: np.nd
     return float(res.x[-1])
 
 
-def zonoopt_always(system: LinearSystem, steps: int, lo: np.ndarray, hi: np.ndarray):
-    """G p with zonoopt: Sat_N = p, Sat_k = proj_z((p x U) ∩_[A B] Sat_{k+1})."""
+def zonoopt_always(system: LinearSystem, steps: int, lo: np.ndarray, hi: np.ndarray,
+                   target: tuple[np.ndarray, np.ndarray] | None = None):
+    """G p with zonoopt: Sat_N = p, Sat_k = proj_z((p x U) ∩_[A B] Sat_{k+1}).
+
+    With `target` = (lo, hi) of T: G ([lo, hi] U T) by the same chain from Sat_N = T
+    (when T lies in [lo, hi]; G F p is [lo, hi] = the state box, T = p)."""
     import zonoopt as zo
 
     def zono_box(a, b):
@@ -80,7 +84,7 @@ def zonoopt_always(system: LinearSystem, steps: int, lo: np.ndarray, hi: np.ndar
     pU = zo.cartesian_product(p, U)
     R = sp.csc_matrix(np.hstack([system.A, system.B]))
     dims = list(range(system.n))
-    sat = p
+    sat = p if target is None else zono_box(*(np.asarray(t, float) for t in target))
     for _ in range(steps):
         sat = zo.project_onto_dims(zo.intersection(pU, sat, R), dims)
     return sat

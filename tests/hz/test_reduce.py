@@ -68,3 +68,40 @@ def test_context_rejects_unknown_reduction():
         rt.HZContext(double_integrator(), 1.0, reduction="fast")
     with pytest.raises(ValueError, match="needs max_generators"):
         rt.HZContext(double_integrator(), 1.0, reduction="under")
+
+
+def _precheck_cases(ctx):
+    box = rt.box(ctx, {"x": (-50, 50)})
+    until = rt.until_d(ctx, box, rt.halfspace(ctx, {"v": 1.0}, 2.0))
+    yield "G p", rt.always_d(ctx, box).sets[0]
+    yield "G F p", rt.always_d(ctx, rt.until_d(ctx, box, rt.universe(ctx))).sets[0]
+    yield "q U p", until.sets[0]
+    yield "halfspace", rt.halfspace(ctx, {"x": 1.0}, 50.0)
+    yield "union", rt.union(ctx, box, rt.halfspace(ctx, {"x": 1.0, "v": 3.0}, 20.0))
+    G = np.array([[1.0, 0.0, 2.0], [0.0, 1.0, 0.0]])   # factor 2 is in the map only
+    yield "free factor", rt.HybridZonotope.from_dense(
+        G, np.zeros((2, 0)), np.zeros(2), np.array([[1.0, 1.0, 0.0]]), np.zeros((1, 0)),
+        np.array([0.5]))
+    yield "unused factor", rt.HybridZonotope.from_dense(
+        np.eye(2, 3), np.zeros((2, 0)), np.zeros(2), np.array([[1.0, 1.0, 0.0]]),
+        np.zeros((1, 0)), np.array([0.5]))
+    yield "zero row", rt.HybridZonotope.from_dense(
+        np.eye(2), np.zeros((2, 0)), np.zeros(2), np.zeros((1, 2)), np.zeros((1, 0)),
+        np.array([0.0]))
+
+
+def test_precheck_skips_exactly_the_sets_the_full_pass_leaves_alone(ctx):
+    """reduce_exact returns the set itself iff the full reduction removes nothing."""
+    skipped = {}
+    for name, Z in _precheck_cases(ctx):
+        full = reduce_exact(Z, precheck=False)
+        quick = reduce_exact(Z)
+        skipped[name] = quick is Z
+        assert skipped[name] == (full.sizes() == Z.sizes()), name
+        if not skipped[name]:
+            assert quick.sizes() == full.sizes(), name
+    # the implied bounds found by hand: G p's rows bind; x0 + x1 = 0.5 implies neither
+    # box, 3 x0 + x1 = 0.5 implies |x0| <= 1/2; x <= 50 implies the x factor's box
+    assert skipped == {"G p": True, "G F p": False, "q U p": skipped["q U p"],
+                       "halfspace": False, "union": skipped["union"], "free factor": True,
+                       "unused factor": False, "zero row": False}

@@ -81,9 +81,12 @@ def _eliminate(A, G, b, c, pairs):
             b_new[keep_r], c_new, len(cols))
 
 
-def reduce_exact(Z: HybridZonotope, rounds: int = 20) -> HybridZonotope:
-    """An equal set with no more factors or rows."""
-    if Z.known_empty or Z.box is not None or _nothing_to_remove(Z):
+def reduce_exact(Z: HybridZonotope, rounds: int = 20, precheck: bool = True) -> HybridZonotope:
+    """An equal set with no more factors or rows (Z itself when nothing can go).
+
+    `precheck` first runs the first pass's tests on the raw entries, which is much
+    cheaper than building the matrices when there is nothing to remove."""
+    if Z.known_empty or Z.box is not None or (precheck and _nothing_to_remove(Z)):
         return Z
     A, G, b, c = _unpack(Z)
     ngc = Z.ngc
