@@ -3,6 +3,10 @@
     from pyspect_compiler.backends.hj import runtime as rt
     ctx = rt.HJContext(system, horizon=40.0, grid=(91, 91))
     result = rt.realize(ctx, lambda ctx: {"safe": rt.rci(ctx, rt.box(ctx, {"x": (-50, 50)}))})
+
+Options: accuracy in ACCURACIES (first, eno2, weno3, weno5), integrator in
+INTEGRATORS (rk1, rk2, rk3), dtype in DTYPES. Set values are plain arrays:
+one grid array for a static set, (time_samples, *grid) for a tube.
 """
 
 from .context import ACCURACIES, DTYPES, HJContext, realize
