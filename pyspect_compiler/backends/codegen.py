@@ -84,9 +84,16 @@ def emit_program_fn(program: Program, specs: Sequence[str]) -> str:
 
 MAIN = '''
 
-def realize():
+def realize(progress=None):
     """Build the context and realize every spec: spec name -> result."""
-    return rt.realize(CONTEXT(), program)
+    return rt.realize(CONTEXT(progress), program)
+
+
+def print_progress(solve, done, total):
+    import sys
+
+    end = "\\n" if done == total else ""
+    print(f"\\r  solve {solve}: {done}/{total} time samples", end=end, file=sys.stderr, flush=True)
 
 
 def main(argv=None):
@@ -96,7 +103,7 @@ def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--out", help="save the result (.npz); several specs: OUT_<spec>.npz")
     args = parser.parse_args(argv)
-    results = realize()
+    results = realize(print_progress)
     for name, result in results.items():
         print(f"{name}: {summary(result)}")
         if args.out:

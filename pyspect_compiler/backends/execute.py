@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import importlib
 import time
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -73,11 +73,15 @@ class Realized:
         return getattr(next(iter(results.values())), name)
 
 
-def run_compiled(compiled: Any, specs: Sequence[str] | None = None) -> Realized:
-    """Generate the module, load it, realize it; spec name -> backend result."""
+def run_compiled(compiled: Any, specs: Sequence[str] | None = None,
+                 progress: Callable[[int, int, int], None] | None = None) -> Realized:
+    """Generate the module, load it, realize it; spec name -> backend result.
+
+    `progress(solve, done, total)` hears from long hj solves (see HJContext).
+    """
     start = time.perf_counter()
     source = emit(compiled, specs)
     module = load_module(source, f"pyspect_{compiled.backend}_program")
     emitted = time.perf_counter()
-    results = module.realize()
+    results = module.realize(progress)
     return Realized(dict(results), emitted - start, time.perf_counter() - emitted, source)

@@ -139,6 +139,16 @@ def print_report(r: dict) -> None:
               file=sys.stderr)
 
 
+def progress_printer():
+    """Progress of long hj solves on stderr, one line rewritten in place."""
+    def show(solve: int, done: int, total: int) -> None:
+        end = "\n" if done == total else ""
+        print(f"\r  realizing: solve {solve}, {done}/{total} time samples", end=end,
+              file=sys.stderr, flush=True)
+
+    return show
+
+
 def save_path(base: str, name: str, several: bool) -> pathlib.Path:
     out = pathlib.Path(base)
     return out.with_name(f"{out.stem}_{name}{out.suffix}") if several else out
@@ -148,7 +158,7 @@ def run(args: argparse.Namespace) -> int:
     compiled, compile_s = compile_for(args, args.backend)
     names = requested(compiled, args)
     accepted = [n for n in names if compiled.verdicts[n].accepted]
-    realized = run_compiled(compiled, accepted) if accepted else None
+    realized = run_compiled(compiled, accepted, progress_printer()) if accepted else None
     timing = {"compile_s": compile_s + (realized.emit_s if realized else 0.0),
               "realize_s": realized.realize_s if realized else 0.0,
               "peak_mem_mb": peak_memory_mb()}

@@ -1,13 +1,22 @@
-"""From a resolved `System` to the numerical models the runtimes consume."""
+"""From a resolved `System` to the numerical models the runtimes consume.
 
-from .hj import hj_system
-from .jaxgen import to_jax
-from .linear import linear_matrices, linear_system, zoh
-from .model import HJSystem, LinearSystem
-from .symbolic import affine_decompose, diff, free_vars, simplify
-from .text import to_python, to_text
+Names load on first use: the hz path and `pyspect check` must not import JAX
+just because a generated module reads `dynamics.model`.
+"""
 
-__all__ = [
-    "HJSystem", "LinearSystem", "affine_decompose", "diff", "free_vars", "hj_system",
-    "linear_matrices", "linear_system", "simplify", "to_jax", "to_python", "to_text", "zoh",
-]
+from importlib import import_module
+
+_WHERE = {
+    "HJSystem": "model", "LinearSystem": "model", "affine_decompose": "symbolic",
+    "diff": "symbolic", "free_vars": "symbolic", "simplify": "symbolic", "hj_system": "hj",
+    "linear_matrices": "linear", "linear_system": "linear", "zoh": "linear",
+    "to_jax": "jaxgen", "to_python": "text", "to_text": "text",
+}
+
+__all__ = sorted(_WHERE)
+
+
+def __getattr__(name: str):
+    if name not in _WHERE:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    return getattr(import_module(f".{_WHERE[name]}", __name__), name)

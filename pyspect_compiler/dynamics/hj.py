@@ -3,18 +3,14 @@
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
 
 import jax.numpy as jnp
 import numpy as np
 
-from ..diagnostics import CompileError
 from ..frontend.ast import Expr, System, VarDecl
-from .equations import equations_in_state_order, reject_time_varying
+from .hj_parts import AffineParts, check_hj, hj_rhs
 from .jaxgen import JaxFn, to_jax
 from .model import HJSystem
-from .monotone import check_vertex_optimal
-from .symbolic import affine_decompose, simplify
 
 
 def _bounds(decls: Sequence[VarDecl]) -> tuple[np.ndarray, np.ndarray]:
@@ -40,39 +36,6 @@ def _evaluator(names: Sequence[str], exprs: Sequence[Expr]) -> Callable[[Sequenc
     return evaluate
 
 
-@dataclass(frozen=True)
-class AffineParts:
-    """f = drift + input_gain u + dist_gain d, as expressions over the states."""
-
-    drift: tuple[Expr, ...]
-    input_gain: tuple[tuple[Expr, ...], ...]  # [state][input]
-    dist_gain: tuple[tuple[Expr, ...], ...]  # [state][disturbance]
-
-
-def affine_parts(system: System, rhs: Sequence[Expr]) -> AffineParts | None:
-    """The control- and disturbance-affine split of f, or None when f is not affine."""
-    inputs = tuple(u.name for u in system.inputs)
-    dists = tuple(d.name for d in system.disturbances)
-    try:
-        parts = [affine_decompose(e, inputs + dists) for e in rhs]
-    except CompileError:
-        return None
-    return AffineParts(
-        drift=tuple(rest for _, rest in parts),
-        input_gain=tuple(tuple(coeffs[u] for u in inputs) for coeffs, _ in parts),
-        dist_gain=tuple(tuple(coeffs[d] for d in dists) for coeffs, _ in parts))
-
-
-def hj_rhs(system: System) -> list[Expr]:
-    """The simplified right-hand sides in state order (CompileError when HJ cannot use them)."""
-    equations = equations_in_state_order(system)
-    if equations and equations[0].kind == "+":
-        raise CompileError("HJ needs continuous-time dynamics", equations[0].span,
-                           "write the equations as x' = ..., or use backend hz")
-    reject_time_varying(equations, "hj")
-    return [simplify(eq.rhs) for eq in equations]
-
-
 def _affine_callables(parts: AffineParts, states: tuple[str, ...]):
     """drift, input_gain, dist_gain callables over the state arrays."""
     drift = _evaluator(states, parts.drift)
@@ -93,12 +56,10 @@ def _rows(flat: list, n: int, width: int) -> list:
 def hj_system(system: System) -> HJSystem:
     """The HJ model of a continuous-time system (CompileError when HJ cannot solve it)."""
     rhs = hj_rhs(system)
+    parts = check_hj(system)
     states = tuple(s.name for s in system.states)
     inputs = tuple(u.name for u in system.inputs)
     dists = tuple(d.name for d in system.disturbances)
-    parts = affine_parts(system, rhs)
-    if parts is None:
-        check_vertex_optimal(system, rhs)
     affine = _affine_callables(parts, states) if parts else None
     flat_flow = _evaluator(states + inputs + dists, rhs)
     state_lo, state_hi = _bounds(system.states)

@@ -12,6 +12,7 @@ from collections.abc import Mapping
 from typing import Any
 
 from ...diagnostics import CompileError
+from ...dynamics.hj_parts import check_hj
 from ...frontend.ast import System
 from ..base import (
     EXACT,
@@ -51,10 +52,8 @@ class HJBackend:
         """
         if system is None:
             return None
-        from ...dynamics.hj import hj_system  # imports jax: only when a system is checked
-
         try:
-            hj_system(system)
+            check_hj(system)
         except CompileError as err:
             return SystemProblem(err.message, err.span, err.hint)
         return None

@@ -10,7 +10,7 @@ from __future__ import annotations
 from collections.abc import Mapping, Sequence
 from typing import Any
 
-from ...dynamics.hj import affine_parts, hj_rhs
+from ...dynamics.hj_parts import affine_parts, hj_rhs
 from ...dynamics.text import to_python
 from ...frontend.ast import Expr, System
 from ..codegen import literal, py_name, unpack
@@ -84,8 +84,9 @@ SYSTEM = HJSystem(
     {kwargs})
 
 
-def CONTEXT():
-    return rt.HJContext(SYSTEM, horizon={float(horizon)!r}, {opts})
+def CONTEXT(progress=None):
+    """progress(solve, done, total) is called after each time sample of a big solve."""
+    return rt.HJContext(SYSTEM, horizon={float(horizon)!r}, {opts}, progress=progress)
 
 
 def summary(result):

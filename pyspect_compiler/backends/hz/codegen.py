@@ -43,7 +43,8 @@ SYSTEM = LinearSystem(
     u_lo={_array(lin.u_lo)}, u_hi={_array(lin.u_hi)}, dt={lin.dt!r})
 
 
-def CONTEXT():
+def CONTEXT(progress=None):
+    """hz steps are milliseconds each: no progress reports."""
     return rt.HZContext(SYSTEM, horizon={float(horizon)!r}, {opts})
 
 
