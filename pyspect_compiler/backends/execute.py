@@ -53,8 +53,9 @@ class Realized:
 
     results: dict[str, Any]
     emit_s: float
-    realize_s: float
+    realize_s: float  # solving, without the backend's own compilation
     source: str
+    backend_setup_s: float = 0.0  # importing the runtime; hj: tracing + XLA compilation
 
     def __getitem__(self, spec: str) -> Any:
         return self.results[spec]
@@ -81,7 +82,12 @@ def run_compiled(compiled: Any, specs: Sequence[str] | None = None,
     """
     start = time.perf_counter()
     source = emit(compiled, specs)
-    module = load_module(source, f"pyspect_{compiled.backend}_program")
     emitted = time.perf_counter()
-    results = module.realize(progress)
-    return Realized(dict(results), emitted - start, time.perf_counter() - emitted, source)
+    module = load_module(source, f"pyspect_{compiled.backend}_program")  # imports the runtime
+    loaded = time.perf_counter()
+    ctx = module.CONTEXT(progress)  # what module.realize() does, keeping ctx for its timings
+    results = module.rt.realize(ctx, module.program)
+    done = time.perf_counter()
+    xla = float(getattr(ctx, "xla_compile_s", 0.0))
+    setup = loaded - emitted + xla
+    return Realized(dict(results), emitted - start, done - loaded - xla, source, setup)

@@ -18,7 +18,7 @@ import numpy as np
 from ..backends.execute import run_compiled
 from ..backends.options import BACKENDS
 from ..diagnostics import CompileError
-from .run import add_common, compile_for, peak_memory_mb, report
+from .run import add_common, compile_for, report, timings
 
 SAMPLE = 2000  # grid points tested by LP when the system is not 2-D
 
@@ -80,14 +80,11 @@ def run(args: argparse.Namespace) -> int:
         if name not in compiled.verdicts:
             raise CompileError(f"no spec named {name!r}", compiled.spec_file.span,
                                hint="specs: " + ", ".join(compiled.verdicts))
-        result = None
-        timing = {"compile_s": compile_s, "realize_s": 0.0}
+        result = realized = None
         if compiled.verdicts[name].accepted:
             realized = run_compiled(compiled, [name])
             result = results.setdefault(backend, {})[name] = realized.results[name]
-            timing = {"compile_s": compile_s + realized.emit_s, "realize_s": realized.realize_s}
-        timing["peak_mem_mb"] = peak_memory_mb()
-        row = report(compiled, name, result, timing, args)
+        row = report(compiled, name, result, timings(compile_s, realized), args)
         row["at"] = args.at
         rows.append(row)
     agree = None

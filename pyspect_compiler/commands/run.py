@@ -84,6 +84,15 @@ def requested(compiled: Compiled, args: argparse.Namespace) -> list[str]:
     return list(args.spec) if args.spec else names
 
 
+def timings(compile_s: float, realized: Any) -> dict[str, float]:
+    """compile_s: our front end, passes, check and code generation; setup_s: the backend's
+    own start (importing its runtime; hj: tracing and XLA compilation); realize_s: solving."""
+    return {"compile_s": compile_s + (realized.emit_s if realized else 0.0),
+            "setup_s": realized.backend_setup_s if realized else 0.0,
+            "realize_s": realized.realize_s if realized else 0.0,
+            "peak_mem_mb": peak_memory_mb()}
+
+
 def peak_memory_mb() -> float:
     """Peak resident memory of this process (Linux reports KiB)."""
     return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
@@ -125,7 +134,8 @@ def print_report(r: dict) -> None:
         print(r["error"])
         return
     print(f"{r['spec']}: accepted on {r['backend']} as {r['type']}")
-    print(f"  compile {r['compile_s']:.3f} s, realize {r['realize_s']:.3f} s,"
+    print(f"  compile {r['compile_s']:.3f} s, backend setup {r['setup_s']:.3f} s,"
+          f" realize {r['realize_s']:.3f} s,"
           f" peak memory {r['peak_mem_mb']:.0f} MB")
     if "n_gc" in r:
         print(f"  size: {r['n_gc']} continuous generators, {r['n_gb']} binary generators,"
@@ -135,8 +145,7 @@ def print_report(r: dict) -> None:
     if r["contains"] is not None:
         print(f"  at {r['at']}: {'inside' if r['contains'] else 'outside'}")
     if r.get("touches_boundary"):
-        print("  warning: the set touches the grid boundary; values there are extrapolated",
-              file=sys.stderr)
+        print("  warning: the set touches the grid boundary; values there are extrapolated")
 
 
 def progress_printer():
@@ -159,9 +168,7 @@ def run(args: argparse.Namespace) -> int:
     names = requested(compiled, args)
     accepted = [n for n in names if compiled.verdicts[n].accepted]
     realized = run_compiled(compiled, accepted, progress_printer()) if accepted else None
-    timing = {"compile_s": compile_s + (realized.emit_s if realized else 0.0),
-              "realize_s": realized.realize_s if realized else 0.0,
-              "peak_mem_mb": peak_memory_mb()}
+    timing = timings(compile_s, realized)
     reports = []
     for name in names:
         result = realized.results.get(name) if realized and name in accepted else None

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import copy
+import time
 from collections.abc import Callable, Sequence
 
 import jax
@@ -64,6 +65,7 @@ class HJContext:
         self.progress = progress
         self._solves = 0
         self._compiled: dict = {}
+        self.xla_compile_s = 0.0  # of the last program compiled on this context
 
     def mesh(self) -> list:
         """Coordinate arrays (traced inside realize) broadcasting to the grid."""
@@ -105,15 +107,18 @@ def realize(ctx: HJContext, program_fn: Callable[[HJContext], dict]) -> dict[str
     try to fold the whole program at compile time. The compiled function is
     kept on the context: realizing the same program again does not retrace.
     """
+    axes = tuple(jnp.asarray(a) for a in ctx.grid.axes)
+    times = jnp.asarray(ctx.times)
     compiled = ctx._compiled.get(program_fn)
     if compiled is None:
         def run(axes, times):
             view = ctx.bind(axes, times)
             return {name: view.cast(v) for name, v in program_fn(view).items()}
 
-        compiled = ctx._compiled[program_fn] = jax.jit(run)
-    axes = tuple(jnp.asarray(a) for a in ctx.grid.axes)
-    outputs = jax.device_get(compiled(axes, jnp.asarray(ctx.times)))
+        start = time.perf_counter()  # tracing + XLA compilation, reported apart from solving
+        compiled = ctx._compiled[program_fn] = jax.jit(run).lower(axes, times).compile()
+        ctx.xla_compile_s = time.perf_counter() - start
+    outputs = jax.device_get(compiled(axes, times))
     results = {}
     for name, v in outputs.items():
         v = np.asarray(v)
