@@ -16,6 +16,7 @@ from .hamiltonian import build_hamiltonian
 from .integrators import INTEGRATORS, cfl_substeps
 from .result import HJResult
 from .schemes import GHOSTS
+from .timefn import sample
 
 ACCURACIES = tuple(GHOSTS)
 DTYPES = ("float32", "float64")
@@ -113,7 +114,7 @@ def realize(ctx: HJContext, program_fn: Callable[[HJContext], dict]) -> dict[str
     if compiled is None:
         def run(axes, times):
             view = ctx.bind(axes, times)
-            return {name: view.cast(v) for name, v in program_fn(view).items()}
+            return {name: sample(view, v) for name, v in program_fn(view).items()}
 
         start = time.perf_counter()  # tracing + XLA compilation, reported apart from solving
         compiled = ctx._compiled[program_fn] = jax.jit(run).lower(axes, times).compile()

@@ -1,7 +1,8 @@
 """Implicit functions of sets on the grid: negative inside, zero on the boundary.
 
-A static set is one grid array; a set that depends on t is a tube of shape
-(time_samples, *grid). Operations broadcast a static set against a tube.
+A static set is one grid array; a predicate that depends on t is a function
+of t (timefn.TimeFn), and results of reach/rci are tubes of shape
+(time_samples, *grid). Operations broadcast among the three.
 The universe is the state box: on the grid it is everywhere inside, so it is
 a negative constant (the box itself is enforced by every solve, see grid.pad).
 """
@@ -9,10 +10,11 @@ a negative constant (the box itself is enforced by every solve, see grid.pad).
 from __future__ import annotations
 
 from collections.abc import Mapping
-from functools import reduce
 
 import jax.numpy as jnp
 import numpy as np
+
+from .timefn import TimeFn, combine
 
 
 def box(ctx, bounds: Mapping[str, tuple[float, float]]):
@@ -33,7 +35,7 @@ def box(ctx, bounds: Mapping[str, tuple[float, float]]):
 
 
 def halfspace(ctx, coeffs: Mapping[str, float], bound: float):
-    """{z : sum_v coeffs[v] z_v <= bound}; a key "t" makes it a tube over ctx.times."""
+    """{z : sum_v coeffs[v] z_v <= bound}; a key "t" makes it a function of time."""
     zs = ctx.mesh()
     spatial = {v: float(c) for v, c in coeffs.items() if v != "t" and c != 0.0}
     rate = float(coeffs.get("t", 0.0))
@@ -43,8 +45,7 @@ def halfspace(ctx, coeffs: Mapping[str, float], bound: float):
     for name, c in spatial.items():
         value = value + (c / norm) * zs[ctx.state_index(name)]
     if rate != 0.0:
-        times = jnp.reshape(ctx.times_array(), (-1,) + (1,) * ctx.grid.ndim)
-        value = value + (rate / norm) * times
+        return TimeFn(lambda t: ctx.cast(value + (rate / norm) * t))
     return ctx.cast(value)
 
 
@@ -57,16 +58,16 @@ def empty(ctx):
 
 
 def complement(ctx, a):
-    return -ctx.cast(a)
+    return combine(ctx, [a], "neg")
 
 
 def intersect(ctx, *sets):
     if not sets:
         return universe(ctx)
-    return reduce(jnp.maximum, [ctx.cast(s) for s in sets])
+    return combine(ctx, sets, "max")
 
 
 def union(ctx, *sets):
     if not sets:
         return empty(ctx)
-    return reduce(jnp.minimum, [ctx.cast(s) for s in sets])
+    return combine(ctx, sets, "min")

@@ -3,13 +3,14 @@
 Time runs backward from T to 0 over the context's time samples; between two
 samples a fixed number of CFL-stable TVD-RK steps (context.substeps) advance
 V in time-to-go. After every step the constraint and target are imposed at
-the step's own time, linearly interpolated between the samples of a tube.
-The result is always a tube (one array per time sample, increasing time).
+the step's own time: predicates over t are evaluated exactly there, tubes of
+earlier solves are interpolated between their samples (timefn.py). The
+result is always a tube (one array per time sample, increasing time).
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
+from collections.abc import Callable
 from functools import reduce
 
 import jax
@@ -18,28 +19,21 @@ from jax import lax
 
 from .integrators import tvd_rk
 from .schemes import GHOSTS, one_sided
-
-
-def is_tube(ctx, value) -> bool:
-    return jnp.ndim(value) == ctx.grid.ndim + 1
+from .sets import intersect
+from .timefn import as_time_fn, is_static
 
 
 def reach(ctx, target, constraint):
     """Sat_t(constraint U target): min with the target after every step (the reach tube)."""
-    target, constraint = ctx.cast(target), within_box(ctx, constraint)
-    final = target[-1] if is_tube(ctx, target) else target
-
     def impose(v, c, g):
         return jnp.minimum(jnp.maximum(v, c), g)
 
-    return _backward(ctx, final, impose, [constraint, target])
+    return _backward(ctx, impose, within_box(ctx, constraint), target)
 
 
 def rci(ctx, constraint):
     """Sat_t(G constraint): the viability tube, max with the constraint after every step."""
-    constraint = within_box(ctx, constraint)
-    final = constraint[-1] if is_tube(ctx, constraint) else constraint
-    return _backward(ctx, final, jnp.maximum, [constraint])
+    return _backward(ctx, jnp.maximum, within_box(ctx, constraint))
 
 
 def within_box(ctx, constraint):
@@ -54,10 +48,9 @@ def within_box(ctx, constraint):
     grid, zs = ctx.grid, ctx.mesh()
     walls = [(jnp.abs(zs[i] - (grid.lo[i] + grid.hi[i]) / 2) - (grid.hi[i] - grid.lo[i]) / 2)
              * grid.wall_slope(i) for i in range(grid.ndim) if not grid.periodic[i]]
-    constraint = ctx.cast(constraint)
     if not walls:
         return constraint
-    return jnp.maximum(constraint, ctx.cast(reduce(jnp.maximum, walls)))
+    return intersect(ctx, constraint, ctx.cast(reduce(jnp.maximum, walls)))
 
 
 def spatial_rhs(ctx) -> Callable:
@@ -79,33 +72,45 @@ def spatial_rhs(ctx) -> Callable:
     return rhs
 
 
-def _backward(ctx, final, impose: Callable, inputs: Sequence):
-    """Run V from `final` at T back to 0; impose(V, *inputs at the step's time) after each step."""
+def _backward(ctx, impose: Callable, constraint, target=None):
+    """Run V back from T to 0; after each step impose(V, C over the step[, target now]).
+
+    Starts from the target at T (reach) or the constraint at T (rci). The
+    constraint enters through its upper bound over the step just taken, so a
+    state the constraint excludes at any time in that step is excluded.
+    """
     step, rhs = tvd_rk(ctx.integrator), spatial_rhs(ctx)
     steps, dt = ctx.substeps, ctx.dt
-    tubes = [i for i, a in enumerate(inputs) if is_tube(ctx, a)]
-    pairs = tuple((inputs[i][:-1], inputs[i][1:]) for i in tubes)
-
+    c_fn = None if is_static(ctx, constraint) else as_time_fn(ctx, constraint)
+    g_fn = None if target is None or is_static(ctx, target) else as_time_fn(ctx, target)
+    times = ctx.times_array()
     report = _progress_reporter(ctx)
 
-    def interval(v, xs):
-        index, pair = xs  # interval `index` is [t_index, t_index+1]
+    def imposed(v, now, before):
+        c = constraint if c_fn is None else c_fn.bounds(now, before)[1]
+        if target is None:
+            return impose(v, c)
+        return impose(v, c, target if g_fn is None else g_fn(now))
+
+    def interval(v, index):  # interval `index` is [t_index, t_index+1]
+        later = times[index + 1]
+        span = later - times[index]
 
         def substep(k, v):
             v = step(v, rhs, dt)
-            weight = (k + 1).astype(v.dtype) / steps  # 1 at the earlier sample
-            now = list(inputs)
-            for i, (earlier, later) in zip(tubes, pair, strict=True):
-                now[i] = later + weight * (earlier - later)
-            return impose(v, *now)
+            now = later - span * ((k + 1).astype(span.dtype) / steps)
+            before = later - span * (k.astype(span.dtype) / steps)
+            return imposed(v, now, before)
 
         v = lax.fori_loop(0, steps, substep, v)
         if report is not None:
             jax.debug.callback(report, index)
         return v, v
 
-    pairs = (jnp.arange(len(ctx.times) - 1), pairs)
-    _, earlier_values = lax.scan(interval, final, pairs, length=len(ctx.times) - 1, reverse=True)
+    start = constraint if target is None else target
+    final = ctx.cast(start if is_static(ctx, start) else as_time_fn(ctx, start)(times[-1]))
+    count = len(ctx.times) - 1
+    _, earlier_values = lax.scan(interval, final, jnp.arange(count), length=count, reverse=True)
     return jnp.concatenate([earlier_values, final[None]], axis=0)
 
 
