@@ -110,8 +110,14 @@ def _backward(ctx, impose: Callable, constraint, target=None):
     start = constraint if target is None else target
     final = ctx.cast(start if is_static(ctx, start) else as_time_fn(ctx, start)(times[-1]))
     count = len(ctx.times) - 1
-    _, earlier_values = lax.scan(interval, final, jnp.arange(count), length=count, reverse=True)
-    return jnp.concatenate([earlier_values, final[None]], axis=0)
+
+    def sample(v, index):
+        # index == count emits V at T itself, so the scan writes the whole tube in place
+        # (no concatenation: on big grids a tube copy is hundreds of MB)
+        return lax.cond(index == count, lambda v: (v, v), lambda v: interval(v, index), v)
+
+    _, tube = lax.scan(sample, final, jnp.arange(count + 1), length=count + 1, reverse=True)
+    return tube
 
 
 # Below this many grid-point updates a solve takes well under a second and
