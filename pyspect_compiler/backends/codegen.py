@@ -92,6 +92,8 @@ def realize(progress=None):
 def print_progress(solve, done, total):
     import sys
 
+    if not sys.stderr.isatty():
+        return
     end = "\\n" if done == total else ""
     print(f"\\r  solve {solve}: {done}/{total} time samples", end=end, file=sys.stderr, flush=True)
 

@@ -149,7 +149,10 @@ def print_report(r: dict) -> None:
 
 
 def progress_printer():
-    """Progress of long hj solves on stderr, one line rewritten in place."""
+    """Progress of long hj solves, one line rewritten in place on a terminal (else None)."""
+    if not sys.stderr.isatty():
+        return None
+
     def show(solve: int, done: int, total: int) -> None:
         end = "\n" if done == total else ""
         print(f"\r  realizing: solve {solve}, {done}/{total} time samples", end=end,
