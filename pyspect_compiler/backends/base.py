@@ -11,7 +11,7 @@ before any numerical code exists.
 from __future__ import annotations
 
 import importlib
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from typing import Any, Protocol
 
@@ -22,7 +22,7 @@ from ..ir.ops import OPS
 from ..ir.typing import Direction, TypingContext, Unsupported
 
 __all__ = ["BACKEND_NAMES", "Backend", "Direction", "SystemProblem", "Unsupported",
-           "get_backend", "logic_level_unsupported", "typing_context"]
+           "get_backend", "logic_level_unsupported", "problem_of", "typing_context"]
 
 BACKEND_NAMES = ("hj", "hz")
 
@@ -34,6 +34,15 @@ class SystemProblem:
     message: str
     span: Span
     hint: str = ""
+
+
+def problem_of(build: Callable[[System], Any], system: System) -> SystemProblem | None:
+    """The CompileError that building a backend's model of `system` raises, as a problem."""
+    try:
+        build(system)
+    except CompileError as err:
+        return SystemProblem(err.message, err.span, err.hint)
+    return None
 
 
 class Backend(Protocol):

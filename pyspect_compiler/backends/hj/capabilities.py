@@ -11,7 +11,6 @@ from __future__ import annotations
 from collections.abc import Mapping
 from typing import Any
 
-from ...diagnostics import CompileError
 from ...dynamics.hj_parts import check_hj
 from ...frontend.ast import System
 from ..base import (
@@ -22,6 +21,7 @@ from ..base import (
     SystemProblem,
     Unsupported,
     logic_level_unsupported,
+    problem_of,
 )
 
 DISCRETE = ("HJ solves continuous-time problems; {op} is a discrete-time op"
@@ -50,13 +50,7 @@ class HJBackend:
 
         Disturbances are fine: ∀d enters the Hamiltonian.
         """
-        if system is None:
-            return None
-        try:
-            check_hj(system)
-        except CompileError as err:
-            return SystemProblem(err.message, err.span, err.hint)
-        return None
+        return None if system is None else problem_of(check_hj, system)
 
 
 BACKEND = HJBackend()

@@ -23,6 +23,7 @@ from ..base import (
     SystemProblem,
     Unsupported,
     logic_level_unsupported,
+    problem_of,
 )
 
 REDUCTIONS = {"exact": EXACT, "none": EXACT, "under": UNDER}
@@ -60,11 +61,7 @@ class HZBackend:
                 f"the hz backend does not support disturbances yet (system `{system.name}`"
                 f" declares disturbance `{d.name}`)", d.span,
                 "use the hj backend, or remove the disturbance")
-        try:  # hz steps linear dynamics: a nonlinear term is named at its span
-            linear_matrices(system)
-        except CompileError as err:
-            return SystemProblem(err.message, err.span, err.hint)
-        return None
+        return problem_of(linear_matrices, system)  # hz steps linear dynamics
 
 
 BACKEND = HZBackend()
