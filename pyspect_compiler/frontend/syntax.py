@@ -14,6 +14,7 @@ from lark import Lark, Tree
 from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput, UnexpectedToken
 
 from ..diagnostics import CompileError, Span
+from .fastparse import Bail, fast_parse
 from .inline import InlineAst, named_terminals
 
 # Terminals whose presence in the expected set identifies what the parser wanted.
@@ -75,7 +76,18 @@ def parse_tree(text: str, file: str, start: str = "start") -> Tree:
 
 
 def parse_ast(text: str, file: str, start: str = "start") -> object:
-    """What `to_ast(parse_tree(text, file, start), file, text)` returns, without the tree."""
+    """What `to_ast(parse_tree(text, file, start), file, text)` returns, without the tree.
+
+    The hand-written parser (frontend/fastparse.py) answers what it is sure of;
+    anything else, every error included, goes through Lark."""
+    try:
+        return fast_parse(text, file, start)
+    except Bail:
+        return lark_parse_ast(text, file, start)
+
+
+def lark_parse_ast(text: str, file: str, start: str = "start") -> object:
+    """`parse_ast` through Lark's LALR parser (frontend/inline.py builds the AST)."""
     parser, callbacks = ast_parser()
 
     def run():
