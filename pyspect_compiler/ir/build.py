@@ -11,6 +11,7 @@ from __future__ import annotations
 
 from ..diagnostics import CompileError
 from ..frontend import ast
+from ..frontend.gc_pause import gc_paused
 from .affine import Chain, Interval, affine_of, constant_of, ordered
 from .builder import Builder
 from .core import Program, Value
@@ -27,10 +28,11 @@ def build_program(spec_file: ast.SpecFile, backend: str, logic: str,
     specs = spec_file.specs if only is None else (_find_spec(spec_file, only),)
     b = Builder(ctx=None)  # logic level: every direction is exact under the ideal backend
     lowering = _FormulaBuilder(spec_file, b)
-    for spec in specs:
-        b.begin_block(spec.name, logic, backend, spec.span)
-        b.end_block(lowering.formula(spec.body))
-    return b.program()
+    with gc_paused():  # every instruction stays alive: collections would only rescan them
+        for spec in specs:
+            b.begin_block(spec.name, logic, backend, spec.span)
+            b.end_block(lowering.formula(spec.body))
+        return b.program()
 
 
 def _find_spec(spec_file: ast.SpecFile, name: str) -> ast.SpecDecl:

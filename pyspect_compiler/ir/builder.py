@@ -16,7 +16,7 @@ from __future__ import annotations
 from typing import Any
 
 from ..diagnostics import UNKNOWN_SPAN, Span
-from .core import Instr, Program, SpecBlock, Value
+from .core import Instr, Program, SpecBlock, Value, make_instr, make_value
 from .ops import OPS
 from .typing import IDEAL, TypingContext, infer, structural_type
 
@@ -49,7 +49,10 @@ class Builder:
 
     def emit(self, op: str, operands: tuple[Value, ...] = (), attrs: tuple = (),
              span: Span = UNKNOWN_SPAN, hint: str | None = None) -> Value:
-        operands, attrs = tuple(operands), tuple(attrs)
+        if type(operands) is not tuple:
+            operands = tuple(operands)
+        if type(attrs) is not tuple:
+            attrs = tuple(attrs)
         opdef = OPS[op]
         if self.hashcons:
             # n-ary ops are commutative: operands in any order are the same set
@@ -66,8 +69,8 @@ class Builder:
         else:
             ty, _ = infer(self.ctx, op, dict(attrs), operands, self.defn)
         name = f"#{len(self._defs)}"
-        value = Value(name, ty)
-        instr = self._defs[name] = Instr(value, op, operands, attrs, span)
+        value = make_value(name, ty)
+        instr = self._defs[name] = make_instr(value, op, operands, attrs, span)
         self._current.append(instr)
         if self.hashcons:
             self._keys[key] = value
@@ -104,10 +107,12 @@ class Builder:
         blocks = []
         for name, logic, backend, instrs, root, span in self._blocks:
             out = []
+            append = out.append
             for i in instrs:
-                result = renamed[i.result.name] = Value(names[i.result.name], i.result.type)
-                out.append(Instr(result, i.op, tuple([renamed[v.name] for v in i.operands]),
-                                 i.attrs, i.span))
+                old = i.result
+                result = renamed[old.name] = make_value(names[old.name], old.type)
+                append(make_instr(result, i.op, tuple([renamed[v.name] for v in i.operands]),
+                                  i.attrs, i.span))
             blocks.append(SpecBlock(name, logic, backend, tuple(out), renamed[root.name], span))
         return Program(tuple(blocks), canonical=self.ctx is None)
 

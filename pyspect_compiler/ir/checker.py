@@ -16,7 +16,7 @@ from dataclasses import dataclass
 from ..diagnostics import CompileError
 from ..frontend.gc_pause import gc_paused
 from .approx import Approx
-from .core import Instr, Program, SpecBlock, Value
+from .core import Instr, Program, SpecBlock, Value, make_instr, make_value
 from .printer import format_instr
 from .typing import TypingContext, infer
 
@@ -38,21 +38,26 @@ class Verdict:
 
 def retype(program: Program, ctx: TypingContext) -> tuple[Program, dict[Value, str]]:
     """The same program with every type inferred under `ctx`, and each direction's reason."""
-    env: dict[Value, Value] = {}
-    defs: dict[Value, Instr] = {}
+    env: dict[str, Value] = {}  # keyed by names: a str hashes in C, a Value in Python
+    defs: dict[str, Instr] = {}
     reasons: dict[Value, str] = {}
     blocks = []
+
+    def defn(value: Value) -> Instr:
+        return defs[value.name]
+
     for block in program.blocks:
         out = []
         for i in block.instrs:
-            operands = tuple(env[v] for v in i.operands)
-            ty, why = infer(ctx, i.op, i.attr_dict, operands, defs.__getitem__)
-            value = Value(i.result.name, ty)
-            instr = Instr(value, i.op, operands, i.attrs, i.span)
-            env[i.result], defs[value], reasons[value] = value, instr, why
+            operands = tuple([env[v.name] for v in i.operands])
+            ty, why = infer(ctx, i.op, dict(i.attrs) if i.attrs else {}, operands, defn)
+            name = i.result.name
+            value = env[name] = make_value(name, ty)
+            instr = defs[name] = make_instr(value, i.op, operands, i.attrs, i.span)
+            reasons[value] = why
             out.append(instr)
         blocks.append(SpecBlock(block.name, block.logic, block.backend, tuple(out),
-                                env[block.root], block.span))
+                                env[block.root.name], block.span))
     return Program(tuple(blocks)), reasons
 
 

@@ -51,6 +51,32 @@ class Instr:
         return dict(self.attrs)
 
 
+_new = object.__new__
+
+
+def make_value(name: str, type: SetType) -> Value:
+    """`Value(name, type)` without the frozen dataclass's per-field `object.__setattr__`
+    (passes build hundreds of thousands of values; this is ~2x faster, the object equal)."""
+    value = _new(Value)
+    d = value.__dict__
+    d["name"] = name
+    d["type"] = type
+    return value
+
+
+def make_instr(result: Value, op: str, operands: tuple[Value, ...], attrs: Attrs,
+               span: Span) -> Instr:
+    """`Instr(result, op, operands, attrs, span)`, built as `make_value` builds values."""
+    instr = _new(Instr)
+    d = instr.__dict__
+    d["result"] = result
+    d["op"] = op
+    d["operands"] = operands
+    d["attrs"] = attrs
+    d["span"] = span
+    return instr
+
+
 @dataclass(frozen=True)
 class SpecBlock:
     name: str

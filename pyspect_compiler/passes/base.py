@@ -53,5 +53,7 @@ def rebuild(program: Program, rewrite: Rewrite = copy, hashcons: bool = False,
 
 def hint_of(value: Value) -> str | None:
     """A value's carried name: `p` for `%p` and `%p.2`; None for numbered values."""
-    name = value.name.partition(".")[0]
-    return None if name[:1].isdigit() else name
+    name = value.name
+    if name[:1].isdigit():  # most values: numbered, no hint
+        return None
+    return name.partition(".")[0]

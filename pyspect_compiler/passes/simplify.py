@@ -41,12 +41,19 @@ class Nest:
 
 @register("simplify")
 def simplify(program: Program) -> Program:
-    uses = program.use_counts
-    parent_op = {v: i.op for i in program.instrs() for v in i.operands}
+    uses: dict[str, int] = {}  # keyed by names: a str hashes in C, a Value in Python
+    parent_op: dict[str, str] = {}
+    for i in program.instrs():
+        for v in i.operands:
+            uses[v.name] = uses.get(v.name, 0) + 1
+            parent_op[v.name] = i.op
+    for block in program.blocks:
+        uses[block.root.name] = uses.get(block.root.name, 0) + 1
 
     def rewrite(b: Builder, instr: Instr, operands: tuple) -> Value | Nest:
         if instr.op in NARY:
-            if uses.get(instr.result, 0) == 1 and parent_op.get(instr.result) == instr.op:
+            name = instr.result.name
+            if uses.get(name, 0) == 1 and parent_op.get(name) == instr.op:
                 return Nest(operands)
             return make_nary(b, instr.op, _flatten(operands), instr.span)
         return copy(b, instr, operands)
