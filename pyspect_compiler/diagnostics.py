@@ -35,7 +35,7 @@ class Span:
         return f"{self.file}:{self.line}:{self.col}"
 
 
-UNKNOWN_SPAN = Span("<unknown>", 0, 0, 0, 0)
+UNKNOWN_SPAN = Span("pyspect", 0, 0, 0, 0)  # no source position: "pyspect: error: ..."
 
 
 class CompileError(Exception):

@@ -108,6 +108,12 @@ def plot_results(results: Mapping[str, Mapping[str, Any]], spec_file: SpecFile, 
     plt = _matplotlib()
     dims, fixed = parse_slice(slice_text, spec_file)
     times = list(times) if times is not None else plot_times(spec_file)
+    horizon = float(spec_file.horizon or 0.0)
+    outside = [t for t in times if not 0.0 <= t <= horizon]
+    if outside:
+        raise CompileError(f"cannot plot at t = {outside[0]:g}: outside the horizon"
+                           f" [0, {horizon:g}]", None,
+                           hint="choose --times within the spec's horizon")
     present = {name for per in results.values() for name in per}
     specs = [s.name for s in spec_file.specs if s.name in present]
     states = spec_file.system.states

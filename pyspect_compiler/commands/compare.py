@@ -106,5 +106,6 @@ def run(args: argparse.Namespace) -> int:
     if args.plot and results:
         from ..plot import plot_results
 
-        plot_results(results, compiled.spec_file, args.plot, slice_text=args.slice)
+        plot_results(results, compiled.spec_file, args.plot, times=args.times,
+                     slice_text=args.slice)
     return 0 if all(r["accepted"] for r in rows) else 2

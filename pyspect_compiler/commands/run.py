@@ -34,6 +34,8 @@ def add_common(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--plot", metavar="PNG", help="plot the set(s) to this file")
     parser.add_argument("--slice", metavar="STATE",
                         help="fix the states not plotted, e.g. theta=0,v=16")
+    parser.add_argument("--times", metavar="T,T,..", type=plot_times_arg,
+                        help="times to plot, e.g. 0,35 (default: 0 and two later times)")
     parser.add_argument("--json", action="store_true", help="print one JSON object per spec")
 
 
@@ -48,6 +50,13 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument("--fraction", action="store_true",
                         help="hz: also compute the fraction of a grid inside (one LP a point)")
     parser.set_defaults(func=run)
+
+
+def plot_times_arg(text: str) -> list[float]:
+    try:
+        return [float(t) for t in text.split(",")]
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected numbers like 0,35, got {text!r}") from None
 
 
 def parse_state(text: str, names: tuple[str, ...], flag: str = "--at") -> dict[str, float]:
@@ -192,7 +201,8 @@ def write_plots(compiled: Compiled, results: dict, args: argparse.Namespace) -> 
     from ..plot import plot_results, plot_tube_3d
 
     spec_file = compiled.spec_file
-    plot_results({compiled.backend: results}, spec_file, args.plot, slice_text=args.slice)
+    plot_results({compiled.backend: results}, spec_file, args.plot, times=args.times,
+                 slice_text=args.slice)
     written = [args.plot]
     if compiled.backend == "hj" and len(spec_file.system.states) > 2:
         for name, result in results.items():

@@ -209,3 +209,12 @@ def test_one_compiled_spec_runs_on_the_other_backend_through_the_api():
     assert list(on_hz) == ["safe"]
     assert on_hz.sizes() == (242, 0, 160)  # a single spec answers directly
     assert on_hz.contains({"x": 0.0, "v": 0.0}) and not on_hz.contains({"x": 49.0, "v": 9.0})
+
+
+def test_plot_times_outside_the_horizon_are_a_diagnostic(capsys, tmp_path):
+    code = main(["run", DI, "--backend", "hz", "--spec", "safe", "--times", "0,50",
+                 "--plot", str(tmp_path / "p.png")])
+    err = capsys.readouterr().err.splitlines()
+    assert code == 2
+    assert err == ["pyspect: error: cannot plot at t = 50: outside the horizon [0, 40]",
+                   "hint: choose --times within the spec's horizon"]
