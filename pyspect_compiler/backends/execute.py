@@ -38,7 +38,7 @@ def emit(compiled: Any, specs: Sequence[str] | None = None) -> str:
         raise CompileError("a program needs a horizon", spec_file.span,
                            hint="add `horizon T;` (seconds, or steps for a discrete system)")
     backend = importlib.import_module(f".{compiled.backend}.codegen", __package__)
-    prelude = backend.prelude(spec_file.system, spec_file.horizon, compiled.options)
+    prelude = backend.prelude(spec_file, compiled.options)
     return emit_module(compiled.ir, names, spec_file.path, compiled.backend, prelude)
 
 

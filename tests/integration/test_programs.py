@@ -218,3 +218,12 @@ def test_plot_times_outside_the_horizon_are_a_diagnostic(capsys, tmp_path):
     assert code == 2
     assert err == ["pyspect: error: cannot plot at t = 50: outside the horizon [0, 40]",
                    "hint: choose --times within the spec's horizon"]
+
+
+def test_hz_refuses_a_dt_that_does_not_divide_the_horizon(capsys):
+    code = main(["run", DI, "--backend", "hz", "--spec", "safe", "--set", "hz.dt=0.3"])
+    err = capsys.readouterr().err.splitlines()
+    assert code == 2
+    assert err[0].endswith("double_integrator.spec:20:1: error: the horizon 40 is not a whole"
+                           " number of hz steps of dt = 0.3")
+    assert err[-1] == "hint: choose a dt that divides the horizon, e.g. --set hz.dt=0.5"

@@ -12,7 +12,7 @@ from typing import Any
 
 from ...dynamics.hj_parts import affine_parts, hj_rhs
 from ...dynamics.text import to_python
-from ...frontend.ast import Expr, System
+from ...frontend.ast import Expr, SpecFile, System
 from ..codegen import literal, py_name, unpack
 
 RUNTIME_OPTIONS = ("grid", "accuracy", "integrator", "time_samples", "cfl", "dtype")
@@ -60,7 +60,8 @@ def _bounds(decls) -> str:
     return f"np.array([{lo}], dtype=float), np.array([{hi}], dtype=float)"
 
 
-def prelude(system: System, horizon: float, options: Mapping[str, Any]) -> str:
+def prelude(spec_file: SpecFile, options: Mapping[str, Any]) -> str:
+    system, horizon = spec_file.system, spec_file.horizon
     src, kwargs = _dynamics(system)
     names = lambda decls: literal(tuple(d.name for d in decls))  # noqa: E731
     opts = ", ".join(f"{k}={literal(options[k])}" for k in RUNTIME_OPTIONS if k in options)

@@ -11,8 +11,9 @@ from typing import Any
 
 import numpy as np
 
+from ...diagnostics import CompileError
 from ...dynamics.linear import linear_system
-from ...frontend.ast import System
+from ...frontend.ast import SpecFile
 from ..codegen import literal
 
 RUNTIME_OPTIONS = ("tubes", "reduction")
@@ -22,8 +23,20 @@ def _array(a: np.ndarray) -> str:
     return f"np.array({np.asarray(a, dtype=float).tolist()!r}, dtype=float)"
 
 
-def prelude(system: System, horizon: float, options: Mapping[str, Any]) -> str:
+def steps(spec_file: SpecFile, dt: float) -> int:
+    """N = horizon / dt, which must be whole: hz never shortens or stretches the horizon."""
+    n = round(spec_file.horizon / dt)
+    if n < 1 or abs(n * dt - spec_file.horizon) > 1e-9 * max(1.0, spec_file.horizon):
+        raise CompileError(f"the horizon {spec_file.horizon:g} is not a whole number of hz steps"
+                           f" of dt = {dt:g}", spec_file.horizon_span,
+                           hint="choose a dt that divides the horizon, e.g. --set hz.dt=0.5")
+    return n
+
+
+def prelude(spec_file: SpecFile, options: Mapping[str, Any]) -> str:
+    system, horizon = spec_file.system, spec_file.horizon
     dt = float(options.get("dt", 1.0)) if system.time == "continuous" else 1.0
+    steps(spec_file, dt)
     lin = linear_system(system, dt)
     opts = ", ".join(f"{k}={literal(options[k])}" for k in RUNTIME_OPTIONS if k in options)
     how = ("zero-order hold of the continuous dynamics over dt"
