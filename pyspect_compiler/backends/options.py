@@ -44,6 +44,8 @@ SCHEMA: dict[str, dict[str, OptionSpec]] = {
         "tubes": OptionSpec("bool", True, doc="compute temporal operators as tubes"),
         "reduction": OptionSpec("choice", "exact", ("exact", "none", "under"),
                                 doc="generator/constraint reduction"),
+        "max_generators": OptionSpec("int", 200, minimum=1,
+                                     doc="continuous generators kept by reduction = under"),
     },
 }
 

@@ -123,7 +123,7 @@ def test_rendered_diagnostic_has_location_source_line_caret_and_hint():
 
 def test_unknown_option_hint_lists_the_valid_keys():
     err = pytest.raises(CompileError, parse, "backend hz { tube = false; }").value
-    assert err.hint == "valid keys: dt, tubes, reduction"
+    assert err.hint == "valid keys: dt, tubes, reduction, max_generators"
 
 
 def test_missing_equation_caret_underlines_the_declaration():

@@ -17,7 +17,8 @@ def test_defaults_are_filled_in_and_types_normalized():
     assert backend_options(DI, "hj") == {"grid": (91, 91), "accuracy": "weno5",
                                          "integrator": "rk3", "time_samples": 41,
                                          "cfl": 0.75, "dtype": "float32"}
-    assert backend_options(DI, "hz") == {"dt": 0.5, "tubes": True, "reduction": "exact"}
+    assert backend_options(DI, "hz") == {"dt": 0.5, "tubes": True, "reduction": "exact",
+                                         "max_generators": 200}
 
 
 def test_default_grid_has_41_points_per_state_and_ints_become_floats():
@@ -35,7 +36,8 @@ def test_overrides_replace_and_add_options():
     assert backend_options(f, "hj")["grid"] == (181, 181)
     assert backend_options(f, "hj")["accuracy"] == "first"
     assert backend_options(f, "hj")["cfl"] == 0.5
-    assert backend_options(f, "hz") == {"dt": 0.5, "tubes": False, "reduction": "under"}
+    assert backend_options(f, "hz") == {"dt": 0.5, "tubes": False, "reduction": "under",
+                                        "max_generators": 200}
     assert DI.backend("hj").as_dict()["grid"] == (91, 91), "the input is not modified"
 
 

@@ -227,3 +227,17 @@ def test_hz_refuses_a_dt_that_does_not_divide_the_horizon(capsys):
     assert err[0].endswith("double_integrator.spec:20:1: error: the horizon 40 is not a whole"
                            " number of hz steps of dt = 0.3")
     assert err[-1] == "hint: choose a dt that divides the horizon, e.g. --set hz.dt=0.5"
+
+
+def test_hz_under_reduction_runs_and_stays_inside_the_exact_set():
+    under = compile_spec(DI, backend="hz", spec="safe",
+                         options={"reduction": "under", "max_generators": 100})
+    assert str(under.roots["safe"][1]) == "set<under, temporal>"
+    small = under.run()
+    exact = compile_spec(DI, backend="hz", spec="safe").run()
+    assert small.sizes()[0] == 100
+    rng = np.random.default_rng(2)
+    points = np.column_stack([rng.uniform(-60, 60, 150), rng.uniform(-10, 10, 150)])
+    inside = [p for p in points if small.contains(p)]
+    assert len(inside) > 10
+    assert all(exact.contains(p) for p in inside)

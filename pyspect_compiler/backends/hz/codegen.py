@@ -16,7 +16,7 @@ from ...dynamics.linear import linear_system
 from ...frontend.ast import SpecFile
 from ..codegen import literal
 
-RUNTIME_OPTIONS = ("tubes", "reduction")
+RUNTIME_OPTIONS = ("tubes", "reduction", "max_generators")
 
 
 def _array(a: np.ndarray) -> str:
