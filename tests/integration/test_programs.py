@@ -231,11 +231,11 @@ def test_hz_refuses_a_dt_that_does_not_divide_the_horizon(capsys):
 
 def test_hz_under_reduction_runs_and_stays_inside_the_exact_set():
     under = compile_spec(DI, backend="hz", spec="safe",
-                         options={"reduction": "under", "max_generators": 100})
+                         options={"reduction": "under", "max_generators": 200})
     assert str(under.roots["safe"][1]) == "set<under, temporal>"
     small = under.run()
     exact = compile_spec(DI, backend="hz", spec="safe").run()
-    assert small.sizes()[0] == 100
+    assert small.sizes()[0] == 200
     rng = np.random.default_rng(2)
     points = np.column_stack([rng.uniform(-60, 60, 150), rng.uniform(-10, 10, 150)])
     inside = [p for p in points if small.contains(p)]
