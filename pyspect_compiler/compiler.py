@@ -22,6 +22,7 @@ from .backends.options import apply_overrides, backend_options
 from .diagnostics import CompileError
 from .frontend import parse
 from .frontend.ast import SpecFile
+from .ir.approx import Approx
 from .ir.build import build_program
 from .ir.checker import Verdict, check
 from .ir.core import Program, Value
@@ -128,8 +129,11 @@ def check_with_backend(spec_file: SpecFile, args: argparse.Namespace) -> int:
 
 
 def _verdict_line(compiled: Compiled, v: Verdict) -> str:
-    word = "accepted" if v.accepted else "rejected"
-    return f"{v.spec}: {word} on {compiled.backend} (logic {compiled.logic}): {v.root.type}"
+    head = f"{v.spec}: {'accepted' if v.accepted else 'rejected'} on {compiled.backend}" \
+           f" (logic {compiled.logic})"
+    if not v.accepted and v.root.type.approx in (Approx.EXACT, Approx.UNDER):
+        return head  # rejected for another reason (the system): no certifying type to show
+    return f"{head}: {v.root.type}"
 
 
 def _verdict_json(compiled: Compiled, v: Verdict) -> dict[str, Any]:
