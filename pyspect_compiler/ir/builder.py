@@ -101,19 +101,19 @@ class Builder:
     def program(self) -> Program:
         """The program with final names (a structurally typed one is marked canonical:
         rebuilding it unchanged gives it back, which lets a pass that changes nothing
-        return its input)."""
+        return its input).
+
+        The builder's values are renamed in place: they are its own (emit made them and
+        nothing outside has seen them), and every operand and root that reads one is the
+        same object, so no instruction is rebuilt. The builder is spent afterwards."""
         names = self._final_names()
-        renamed: dict[str, Value] = {}
         blocks = []
         for name, logic, backend, instrs, root, span in self._blocks:
-            out = []
-            append = out.append
             for i in instrs:
-                old = i.result
-                result = renamed[old.name] = make_value(names[old.name], old.type)
-                append(make_instr(result, i.op, tuple([renamed[v.name] for v in i.operands]),
-                                  i.attrs, i.span))
-            blocks.append(SpecBlock(name, logic, backend, tuple(out), renamed[root.name], span))
+                d = i.result.__dict__
+                d["name"] = names[d["name"]]
+            blocks.append(SpecBlock(name, logic, backend, tuple(instrs), root, span))
+        self._defs = self._keys = None  # keyed by the provisional names: spent
         return Program(tuple(blocks), canonical=self.ctx is None)
 
     def _final_names(self) -> dict[str, str]:

@@ -50,10 +50,17 @@ class Desugarer:
 
 @register("desugar")
 def desugar(program: Program) -> Program:
-    state: dict[int, Desugarer] = {}
+    state: dict[int, Desugarer] = {}  # the one Desugarer of the pass's builder
 
     def rewrite(b: Builder, instr: Instr, operands: tuple[Value, ...]) -> Value:
-        d = state.setdefault(id(b), Desugarer(b))
+        d = state.get(id(b))
+        if d is None:
+            d = state[id(b)] = Desugarer(b)
         return d.emit(instr.op, operands, instr.attrs, instr.span)
 
-    return rebuild(program, rewrite)
+    out = rebuild(program, rewrite)
+    for d in state.values():
+        # Desugarer -> Negator -> bound Desugarer.emit is a cycle: break it, so the pass's
+        # builder is freed as soon as the next pass is done with its output (not by the GC)
+        d.negator = None
+    return out

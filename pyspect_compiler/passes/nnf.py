@@ -83,7 +83,9 @@ def nnf(program: Program) -> Program:
     def rewrite(b: Builder, instr: Instr, operands: tuple[Value, ...]) -> Value:
         if instr.op != "tl.not":
             return copy(b, instr, operands)
-        negator = state.setdefault(id(b), Negator(b))
+        negator = state.get(id(b))
+        if negator is None:
+            negator = state[id(b)] = Negator(b)
         return negator.negate(operands[0])
 
     return rebuild(program, rewrite)
