@@ -70,43 +70,68 @@ def infer(ctx: TypingContext, op_name: str, attrs: dict, operands: tuple,
     """The type of `op_name(operands; attrs)` and the reason for its direction.
 
     `defn(value)` returns the instruction that defines an operand (for the
-    final-forcing test).
+    final-forcing test). Plain loops and interned types: the checker calls this
+    for every instruction, twice per compile.
     """
     opdef = OPS[op_name]
-    kind = TEMPORAL if opdef.temporal or any(v.type.temporal for v in operands) else STATIC
-    varying = any(v.type.varying for v in operands) or attrs_mention_time(op_name, attrs)
-    direction = ctx.directions.get(op_name, Approx.EXACT)
+    temporal, varying, tubes = opdef.temporal, False, False
+    for v in operands:
+        ty = v.type
+        temporal = temporal or ty.kind == TEMPORAL
+        varying = varying or ty.varying
+        tubes = tubes or ty.tube is not None
+    if not varying and op_name in _TIMED_ATTRS:
+        varying = attrs_mention_time(op_name, attrs)
+    kind = TEMPORAL if temporal else STATIC
+    direction = ctx.directions.get(op_name, _EXACT)
     if isinstance(direction, Unsupported):
-        return (SetType(Approx.INVALID, kind, varying),
+        return (_set_type(Approx.INVALID, kind, varying),
                 f"the {ctx.backend} backend does not implement {op_name}: {direction.reason}")
     rctx = _RULE_CONTEXTS[ctx.disturbance]
-
     forcing = op_name in INVARIANT_LIKE  # only rci/always_d ask whether operands force
-
-    def read(tube: bool) -> tuple[Operand, ...]:
-        return tuple(Operand(f"%{v.name}", v.type.tube_approx if tube else v.type.approx,
-                             v.type.temporal, forcing and _final_forcing(defn(v)))
-                     for v in operands)
-
-    core, why = opdef.rule(read(opdef.dynamic), attrs, rctx)
-    approx = join(direction, core)
-    if opdef.dynamic:
+    dynamic = opdef.dynamic
+    core, why = opdef.rule(_read(operands, dynamic, forcing, defn), attrs, rctx)
+    approx = core if direction is _EXACT else join(direction, core)
+    if dynamic:
         tube = approx
         if not ctx.tubes and opdef.fresh_horizon is not None:
             tube = join(approx, opdef.fresh_horizon(attrs))
-    elif any(v.type.tube is not None for v in operands):
-        tube = join(direction, opdef.rule(read(True), attrs, rctx)[0])
+    elif tubes:
+        tube = join(direction, opdef.rule(_read(operands, True, forcing, defn), attrs, rctx)[0])
     else:
         tube = approx
     reason = why
-    if direction is not Approx.EXACT:
+    if direction is not _EXACT:
         reason += f"; {ctx.backend} computes {op_name} as {direction}"
-    if opdef.dynamic:
-        stale = [v for v in operands if v.type.tube is not None]
-        for v in stale:
-            reason += (f"; {v} is read as a tube, which its one set computed over a fresh"
-                       f" horizon (tubes = false) only {_approximates(v.type.tube)}")
-    return SetType(approx, kind, varying, tube), reason
+    if dynamic and tubes:
+        for v in operands:
+            if v.type.tube is not None:
+                reason += (f"; {v} is read as a tube, which its one set computed over a fresh"
+                           f" horizon (tubes = false) only {_approximates(v.type.tube)}")
+    return _set_type(approx, kind, varying, tube), reason
+
+
+def _read(operands: tuple, tube: bool, forcing: bool, defn: Callable) -> tuple[Operand, ...]:
+    """What the transfer rule sees of each operand (as a tube for a dynamic op)."""
+    return tuple([_new_tuple(Operand, ("%" + v.name,
+                                       v.type.tube_approx if tube else v.type.approx,
+                                       v.type.kind == TEMPORAL,
+                                       forcing and _final_forcing(defn(v))))
+                  for v in operands])
+
+
+_EXACT = Approx.EXACT
+_new_tuple = tuple.__new__  # Operand(...) without the namedtuple's Python-level __new__
+_SET_TYPES: dict[tuple, SetType] = {}
+
+
+def _set_type(approx: Approx, kind: str, varying: bool, tube: Approx | None = None) -> SetType:
+    """SetType(...), interned: a few distinct types, built once each."""
+    key = (approx, kind, varying, tube)
+    ty = _SET_TYPES.get(key)
+    if ty is None:
+        ty = _SET_TYPES[key] = SetType(approx, kind, varying, tube)
+    return ty
 
 
 def _approximates(tube: Approx) -> str:
