@@ -16,9 +16,12 @@ from __future__ import annotations
 from typing import Any
 
 from ..diagnostics import UNKNOWN_SPAN, Span
-from .core import Instr, Program, SpecBlock, Value, make_instr, make_value
+from .core import Instr, Program, SpecBlock, Value
 from .ops import OPS
 from .typing import IDEAL, TypingContext, infer, structural_type
+
+_new = object.__new__
+_SHAPES = {name: (opdef, opdef.nary, len(opdef.operands)) for name, opdef in OPS.items()}
 
 
 class Builder:
@@ -49,28 +52,42 @@ class Builder:
 
     def emit(self, op: str, operands: tuple[Value, ...] = (), attrs: tuple = (),
              span: Span = UNKNOWN_SPAN, hint: str | None = None) -> Value:
+        # the hot path of every pass (tens of thousands of calls): no helper calls but the
+        # typing, the value and instruction built in place as make_value/make_instr do
         if type(operands) is not tuple:
             operands = tuple(operands)
         if type(attrs) is not tuple:
             attrs = tuple(attrs)
-        opdef = OPS[op]
+        opdef, nary, arity = _SHAPES[op]
         if self.hashcons:
             # n-ary ops are commutative: operands in any order are the same set
-            names = tuple(v.name for v in operands)
-            key = (op, tuple(sorted(names)) if opdef.nary else names, attrs)
+            names = tuple([v.name for v in operands])
+            key = (op, tuple(sorted(names)) if nary else names, attrs)
             found = self._keys.get(key)
             if found is not None:
-                self.suggest_name(found, hint)
+                if hint:
+                    self.suggest_name(found, hint)
                 return found
-        if not opdef.arity_ok(len(operands)):
-            raise ValueError(f"{op} takes {opdef.operands} operands, got {len(operands)}")
+        n = len(operands)
+        if (n < 2) if nary else (n != arity):
+            raise ValueError(f"{op} takes {opdef.operands} operands, got {n}")
         if self.ctx is None:
             ty = structural_type(opdef, attrs, operands)
         else:
             ty, _ = infer(self.ctx, op, dict(attrs), operands, self.defn)
-        name = f"#{len(self._defs)}"
-        value = make_value(name, ty)
-        instr = self._defs[name] = make_instr(value, op, operands, attrs, span)
+        defs = self._defs
+        name = f"#{len(defs)}"
+        value = _new(Value)
+        d = value.__dict__
+        d["name"] = name
+        d["type"] = ty
+        instr = defs[name] = _new(Instr)
+        d = instr.__dict__
+        d["result"] = value
+        d["op"] = op
+        d["operands"] = operands
+        d["attrs"] = attrs
+        d["span"] = span
         self._current.append(instr)
         if self.hashcons:
             self._keys[key] = value

@@ -44,9 +44,10 @@ def rebuild(program: Program, rewrite: Rewrite = copy, hashcons: bool = False,
         fn = rewrite if blocks is None or blocks(block.logic) else copy
         for instr in block.instrs:
             new = fn(b, instr, tuple([env[v.name] for v in instr.operands]))
-            if isinstance(new, Value):
-                b.suggest_name(new, hint_of(instr.result))
-            env[instr.result.name] = new
+            name = instr.result.name
+            env[name] = new
+            if not name[0].isdigit() and isinstance(new, Value):  # hint_of, inlined: hot
+                b.suggest_name(new, name.partition(".")[0])
         b.end_block(env[block.root.name])
     return b.program()
 
