@@ -43,6 +43,17 @@ def _find_spec(spec_file: ast.SpecFile, name: str) -> ast.SpecDecl:
     raise CompileError(f"no spec named `{name}`", spec_file.span, hint=f"specs: {known}")
 
 
+def _children(node: ast.Formula) -> tuple[ast.Formula, ...]:
+    kind = type(node)  # the AST's classes have no subclasses: no isinstance chain here
+    if kind is ast.Binary:
+        return (node.left, node.right)
+    if kind is ast.Unary:
+        return (node.arg,)
+    if kind is ast.SetLiteral:
+        return (node.body,)
+    return ()
+
+
 class _FormulaBuilder:
     def __init__(self, spec_file: ast.SpecFile, builder: Builder) -> None:
         self.b = builder
@@ -53,31 +64,28 @@ class _FormulaBuilder:
         self.prop_values: dict[str, Value] = {}
 
     def formula(self, root: ast.Formula) -> Value:
-        """Post-order over the formula without recursion."""
+        """Post-order over the formula without recursion (children left to right)."""
         done: dict[int, Value] = {}
         stack: list[tuple[ast.Formula, bool]] = [(root, False)]
+        pop, push, node_value = stack.pop, stack.append, self._node
         while stack:
-            node, ready = stack.pop()
-            if id(node) in done:
+            node, ready = pop()
+            key = id(node)
+            if key in done:
                 continue
-            kids = self._children(node)
-            if not ready and kids:
-                stack.append((node, True))
-                stack.extend((k, False) for k in reversed(kids))
+            kids = _children(node)
+            if ready or not kids:
+                done[key] = node_value(node, [done[id(k)] for k in kids])
                 continue
-            done[id(node)] = self._node(node, [done[id(k)] for k in kids])
+            push((node, True))
+            for k in reversed(kids):
+                if id(k) not in done:
+                    push((k, False))
         return done[id(root)]
 
-    def _children(self, node: ast.Formula) -> list[ast.Formula]:
-        if isinstance(node, ast.Unary):
-            return [node.arg]
-        if isinstance(node, ast.Binary):
-            return [node.left, node.right]
-        if isinstance(node, ast.SetLiteral):
-            return [node.body]
-        return []
-
     def _node(self, node: ast.Formula, kids: list[Value]) -> Value:
+        if isinstance(node, ast.PropRef):  # the commonest leaf: a value already built
+            return self._prop(node)
         b, span = self.b, node.span
         if isinstance(node, ast.Unary):
             attrs = (("strong", True),) if node.op == "X" else ()
@@ -93,8 +101,6 @@ class _FormulaBuilder:
             return b.emit("true", span=span)
         if isinstance(node, ast.FalseF):
             return b.emit("false", span=span)
-        if isinstance(node, ast.PropRef):
-            return self._prop(node)
         if isinstance(node, ast.InInterval):
             pred = Interval(ordered(affine_of(node.expr), self.order),
                             constant_of(node.lo), constant_of(node.hi))

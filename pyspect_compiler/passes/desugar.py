@@ -12,6 +12,7 @@ produce is desugared too, so the result keeps negation on predicates only.
 
 from __future__ import annotations
 
+from ..diagnostics import UNKNOWN_SPAN, Span
 from ..ir.builder import Builder
 from ..ir.core import Instr, Program, Value
 from .base import rebuild, register
@@ -25,27 +26,29 @@ class Desugarer:
         self.b = b
         self.negator = Negator(b, self.emit)
 
-    def emit(self, op: str, operands: tuple[Value, ...], attrs: tuple = (), span=None) -> Value:
+    def emit(self, op: str, operands: tuple[Value, ...], attrs: tuple = (),
+             span: Span = UNKNOWN_SPAN) -> Value:
         b, e = self.b, self.emit
-        kw = {} if span is None else {"span": span}
+        if op not in SUGAR:  # most instructions: copied as they are
+            return b.emit(op, operands, attrs, span)
         if op == "tl.eventually":
-            return b.emit("tl.until", (b.emit("true", **kw), operands[0]), (), **kw)
+            return b.emit("tl.until", (b.emit("true", (), (), span), operands[0]), (), span)
         if op == "tl.implies":
             a, c = operands
-            return b.emit("tl.or", (self.negator.negate(a), c), (), **kw)
+            return b.emit("tl.or", (self.negator.negate(a), c), (), span)
         if op == "tl.iff":
             a, c = operands
-            both = b.emit("tl.and", (a, c), (), **kw)
-            neither = b.emit("tl.and", (self.negator.negate(a), self.negator.negate(c)), (), **kw)
-            return b.emit("tl.or", (both, neither), (), **kw)
+            both = b.emit("tl.and", (a, c), (), span)
+            neither = b.emit("tl.and", (self.negator.negate(a), self.negator.negate(c)), (), span)
+            return b.emit("tl.or", (both, neither), (), span)
         if op == "tl.weak_until":
             a, c = operands
-            return b.emit("tl.or", (b.emit("tl.until", (a, c), (), **kw),
-                                    b.emit("tl.always", (a,), (), **kw)), (), **kw)
+            return b.emit("tl.or", (b.emit("tl.until", (a, c), (), span),
+                                    b.emit("tl.always", (a,), (), span)), (), span)
         if op == "tl.release":
             a, c = operands
-            return e("tl.weak_until", (c, b.emit("tl.and", (a, c), (), **kw)), (), span)
-        return b.emit(op, operands, attrs, **kw)
+            return e("tl.weak_until", (c, b.emit("tl.and", (a, c), (), span)), (), span)
+        return b.emit(op, operands, attrs, span)
 
 
 @register("desugar")
