@@ -28,15 +28,18 @@ class Approx(Enum):
 
 def join(*directions: Approx) -> Approx:
     """join(exact, x) = x, join(x, x) = x, join(under, over) = invalid; invalid absorbs."""
-    result = Approx.EXACT
+    result = _EXACT  # module constants: an Enum class attribute costs a lookup each time
     for d in directions:
-        if d is Approx.EXACT or d is result:
+        if d is _EXACT or d is result:
             continue
-        if result is Approx.EXACT:
+        if result is _EXACT:
             result = d
         else:
-            return Approx.INVALID
+            return _INVALID
     return result
+
+
+_EXACT, _INVALID = Approx.EXACT, Approx.INVALID
 
 
 def flip(direction: Approx) -> Approx:

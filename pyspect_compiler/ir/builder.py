@@ -13,6 +13,7 @@ depends only on the program, not on the passes' internals.
 
 from __future__ import annotations
 
+from collections.abc import Iterable, Mapping
 from typing import Any
 
 from ..diagnostics import UNKNOWN_SPAN, Span
@@ -134,21 +135,26 @@ class Builder:
         return Program(tuple(blocks), canonical=self.ctx is None)
 
     def _final_names(self) -> dict[str, str]:
-        names: dict[str, str] = {}
-        taken: set[str] = set()
-        counter = 0
-        hints = self._hints
-        for _, _, _, instrs, _, _ in self._blocks:
-            for i in instrs:
-                hint = hints.get(i.result.name)
-                if hint is None:
-                    names[i.result.name] = str(counter)
-                    counter += 1
-                    continue
-                name, k = hint, 0
-                while name in taken:
-                    k += 1
-                    name = f"{hint}.{k}"
-                taken.add(name)
-                names[i.result.name] = name
-        return names
+        return final_names((i for b in self._blocks for i in b[3]), self._hints)
+
+
+def final_names(instrs: Iterable[Instr], hints: Mapping[str, str]) -> dict[str, str]:
+    """Each result's final name, in program order: its hint (`p`, `p.1` on a clash) or
+    the next number."""
+    names: dict[str, str] = {}
+    taken: set[str] = set()
+    counter = 0
+    for i in instrs:
+        old = i.result.name
+        hint = hints.get(old)
+        if hint is None:
+            names[old] = str(counter)
+            counter += 1
+            continue
+        name, k = hint, 0
+        while name in taken:
+            k += 1
+            name = f"{hint}.{k}"
+        taken.add(name)
+        names[old] = name
+    return names

@@ -68,7 +68,7 @@ def _leaf(ops, attrs, ctx):
 
 
 def _logic(ops, attrs, ctx):
-    return join(*(o.approx for o in ops)), "logic level: the formula's own meaning"
+    return join(*[o.approx for o in ops]), "logic level: the formula's own meaning"
 
 
 def _logic_not(ops, attrs, ctx):
@@ -86,19 +86,19 @@ def _complement(ops, attrs, ctx):
 def _intersect(ops, attrs, ctx):
     temporal = [o.name for o in ops if o.temporal]
     if len(temporal) >= 2:
-        return join(*(o.approx for o in ops), O), (
+        return join(*[o.approx for o in ops], O), (
             f"intersection of the temporal sets {', '.join(temporal)} is over"
             " (∃u(A∧B) ⊆ ∃uA ∩ ∃uB)")
-    return join(*(o.approx for o in ops)), "intersection with at most one temporal input: join"
+    return join(*[o.approx for o in ops]), "intersection with at most one temporal input: join"
 
 
 def _union(ops, attrs, ctx):
     temporal = [o.name for o in ops if o.temporal]
     if len(temporal) >= 2 and ctx.disturbance:
-        return join(*(o.approx for o in ops), U), (
+        return join(*[o.approx for o in ops], U), (
             f"union of the temporal sets {', '.join(temporal)} under a disturbance is under"
             " (a strategy may hedge between branches)")
-    return join(*(o.approx for o in ops)), "union: join of inputs"
+    return join(*[o.approx for o in ops]), "union: join of inputs"
 
 
 def _reach(ops, attrs, ctx):
