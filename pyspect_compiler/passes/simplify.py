@@ -80,34 +80,44 @@ def make_nary(b: Builder, op: str, operands: list[Value], span, splice: bool = F
     program, one level (the merges and predicate lowering build those); the
     main path does not, so a shared nested `&` stays one value, used twice.
     """
-    flat: list[Value] = []
-    for v in operands:
-        inner = b.defn(v)
-        flat.extend(inner.operands if splice and inner.op == op else (v,))
-    seen: dict[Value, None] = {}
+    defn = b.defn
+    flat: list[Value] = operands
+    if splice:
+        flat = []
+        for v in operands:
+            inner = defn(v)
+            if inner.op == op:
+                flat.extend(inner.operands)
+            else:
+                flat.append(v)
+    bottom, top = BOTTOM[op], TOP[op]
+    seen: dict[str, Value] = {}  # first occurrence of each value, by name (hashes in C)
     for v in flat:
-        top = b.defn(v).op
-        if top == BOTTOM[op]:
+        kind = defn(v).op
+        if kind == bottom:
             return v
-        if top != TOP[op]:
-            seen.setdefault(v, None)
-    items = _merge(b, op, list(seen), span) if op.startswith("tl.") else list(seen)
+        if kind != top and v.name not in seen:
+            seen[v.name] = v
+    items = list(seen.values())
+    if op.startswith("tl."):
+        items = _merge(b, op, items, span)
     if not items:
-        return b.emit(TOP[op], span=span)
+        return b.emit(top, span=span)
     return b.emit_nary(op, items, span)
 
 
 def _merge(b: Builder, op: str, items: list[Value], span) -> list[Value]:
     """Apply the merges of the module docstring; merged values take the first one's place."""
+    keys = [_merge_key(b.defn(v), op) for v in items]
     groups: dict[tuple, list[Value]] = {}
-    for v in items:
-        key = _merge_key(b.defn(v), op)
+    for v, key in zip(items, keys, strict=True):
         if key is not None:
             groups.setdefault(key, []).append(v)
+    if all(len(group) == 1 for group in groups.values()):
+        return items  # nothing to merge (the common case)
     out: list[Value] = []
     done: set[tuple] = set()
-    for v in items:
-        key = _merge_key(b.defn(v), op)
+    for v, key in zip(items, keys, strict=True):
         if key is None or len(groups[key]) == 1:
             out.append(v)
         elif key not in done:
