@@ -16,7 +16,7 @@ from ..ir.core import Program
 from ..ir.typing import IDEAL
 from ..ir.verifier import verify
 from . import cse, dce, desugar, lower_logic, lower_predicates, nnf, simplify  # noqa: F401
-from .base import REGISTRY, Pass, register
+from .base import FUSED, REGISTRY, Pass, register
 
 DEFAULT_PIPELINE = "nnf,desugar,simplify,lower-logic,lower-predicates,cse,dce"
 
@@ -39,12 +39,23 @@ def parse_pipeline(text: str) -> list[tuple[str, Pass]]:
 def run_pipeline(program: Program, pipeline: str = DEFAULT_PIPELINE,
                  verify_each: bool = False) -> Program:
     with gc_paused():
-        for name, fn in parse_pipeline(pipeline):
+        for name, fn in _fused(parse_pipeline(pipeline)):
             program = fn(program)
             if verify_each:
                 verify(program, after=name)
         # passes track kinds only; type the result's directions once, under the ideal backend
         return retype(program, IDEAL)[0]
+
+
+def _fused(steps: list[tuple[str, Pass]]) -> list[tuple[str, Pass]]:
+    """Adjacent passes that have a fused form (base.FUSED) become one step, `a,b`."""
+    out: list[tuple[str, Pass]] = []
+    for name, fn in steps:
+        if out and (out[-1][0], name) in FUSED:
+            out[-1] = (f"{out[-1][0]},{name}", FUSED[out[-1][0], name])
+        else:
+            out.append((name, fn))
+    return out
 
 
 __all__ = ["DEFAULT_PIPELINE", "REGISTRY", "default_pipeline", "parse_pipeline", "register",

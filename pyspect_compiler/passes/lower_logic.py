@@ -14,7 +14,7 @@ from __future__ import annotations
 
 from ..ir.builder import Builder
 from ..ir.core import Instr, Program, Value
-from .base import copy, rebuild, register
+from .base import Rewrite, copy, fused, rebuild, register
 
 CONNECTIVES = {"tl.and": "intersect", "tl.or": "union", "tl.not": "complement"}
 UNTIL = {"ltl_ct": "reach", "ltl": "until_d"}
@@ -39,10 +39,12 @@ def _lowering(logic: str):
     return rewrite
 
 
-def _lower(program: Program, logic: str) -> Program:
+def _lower(program: Program, logic: str, then: Rewrite | None = None) -> Program:
     if program.canonical and all(b.logic != logic for b in program.blocks):
-        return program  # no spec of this logic: rebuilding would copy it as it is
-    return rebuild(program, _lowering(logic), blocks=lambda block_logic: block_logic == logic)
+        # no spec of this logic: rebuilding would copy it as it is
+        return program if then is None else rebuild(program, then)
+    return rebuild(program, _lowering(logic), blocks=lambda block_logic: block_logic == logic,
+                   then=then)
 
 
 @register("lower-ltl-ct")
@@ -53,6 +55,20 @@ def lower_ltl_ct(program: Program) -> Program:
 @register("lower-ltl")
 def lower_ltl(program: Program) -> Program:
     return _lower(program, "ltl")
+
+
+# Run as one walk when a pipeline lowers predicates right after the logic (the default
+# pipelines do): the logic rewrites only emit, each returning its last emit (base.Through).
+@fused("lower-ltl-ct", "lower-predicates")
+def lower_ltl_ct_predicates(program: Program) -> Program:
+    from .lower_predicates import lower_predicate  # here: keeps the registry's pass order
+    return _lower(program, "ltl_ct", then=lower_predicate)
+
+
+@fused("lower-ltl", "lower-predicates")
+def lower_ltl_predicates(program: Program) -> Program:
+    from .lower_predicates import lower_predicate
+    return _lower(program, "ltl", then=lower_predicate)
 
 
 @register("lower-logic")

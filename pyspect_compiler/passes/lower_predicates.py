@@ -26,20 +26,22 @@ Constraint = tuple[tuple[tuple[str, float], ...], float]  # coeffs . v <= bound
 
 @register("lower-predicates")
 def lower_predicates(program: Program) -> Program:
-    def rewrite(b: Builder, instr: Instr, operands: tuple[Value, ...]) -> Value:
-        if instr.op == "prop":
-            return _set_of(b, _constraints(instr.attr("pred")), instr.span)
-        if instr.op in ("true", "false"):
-            return b.emit("universe" if instr.op == "true" else "empty", span=instr.span)
-        if instr.op == "complement":
-            outer = _complement(b, operands[0], instr.span)
-            if outer is not None:
-                return outer
-        if instr.op in ("intersect", "union"):
-            return make_nary(b, instr.op, list(operands), instr.span, splice=True)
-        return copy(b, instr, operands)
+    return rebuild(program, lower_predicate)
 
-    return rebuild(program, rewrite)
+
+def lower_predicate(b: Builder, instr: Instr, operands: tuple[Value, ...]) -> Value:
+    """The pass's rewrite (reads only the instruction's op, attributes and span)."""
+    if instr.op == "prop":
+        return _set_of(b, _constraints(instr.attr("pred")), instr.span)
+    if instr.op in ("true", "false"):
+        return b.emit("universe" if instr.op == "true" else "empty", span=instr.span)
+    if instr.op == "complement":
+        outer = _complement(b, operands[0], instr.span)
+        if outer is not None:
+            return outer
+    if instr.op in ("intersect", "union"):
+        return make_nary(b, instr.op, list(operands), instr.span, splice=True)
+    return copy(b, instr, operands)
 
 
 def _constraints(pred: Interval | Chain) -> list[Constraint] | None:
