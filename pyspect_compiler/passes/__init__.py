@@ -3,8 +3,10 @@
     nnf,desugar,simplify,lower-ltl-ct,lower-predicates,cse,dce   (default for ltl_ct)
 
 `lower-ltl-ct` and `lower-ltl` lower only the specs of their logic;
-`lower-logic` lowers each spec by its own. `run_pipeline(..., verify_each=True)`
-runs the IR verifier after every pass (the tests always do).
+`lower-logic` lowers each spec by its own. Adjacent passes with a fused form
+(`lower-ltl-ct,lower-predicates`, `lower-ltl,lower-predicates`) run as one walk
+with the same result. `run_pipeline(..., verify_each=True)` runs the IR
+verifier after every step, a fused pair being one (the tests always do).
 """
 
 from __future__ import annotations
