@@ -17,11 +17,11 @@ from collections.abc import Iterable, Mapping
 from typing import Any
 
 from ..diagnostics import UNKNOWN_SPAN, Span
-from .core import Instr, Program, SpecBlock, Value
+from .core import Instr, Program, SpecBlock, Value, make_instr, make_value
 from .ops import OPS
 from .typing import IDEAL, TypingContext, infer, structural_type
 
-_new = object.__new__
+# (op, n-ary?, operand count) per op, derived from the op table once: emit's arity test
 _SHAPES = {name: (opdef, opdef.nary, len(opdef.operands)) for name, opdef in OPS.items()}
 
 
@@ -53,8 +53,8 @@ class Builder:
 
     def emit(self, op: str, operands: tuple[Value, ...] = (), attrs: tuple = (),
              span: Span = UNKNOWN_SPAN, hint: str | None = None) -> Value:
-        # the hot path of every pass (tens of thousands of calls): no helper calls but the
-        # typing, the value and instruction built in place as make_value/make_instr do
+        # the hot path of every pass (tens of thousands of calls): plain tests, op shapes
+        # looked up once
         if type(operands) is not tuple:
             operands = tuple(operands)
         if type(attrs) is not tuple:
@@ -76,19 +76,9 @@ class Builder:
             ty = structural_type(opdef, attrs, operands)
         else:
             ty, _ = infer(self.ctx, op, dict(attrs), operands, self.defn)
-        defs = self._defs
-        name = f"#{len(defs)}"
-        value = _new(Value)
-        d = value.__dict__
-        d["name"] = name
-        d["type"] = ty
-        instr = defs[name] = _new(Instr)
-        d = instr.__dict__
-        d["result"] = value
-        d["op"] = op
-        d["operands"] = operands
-        d["attrs"] = attrs
-        d["span"] = span
+        name = f"#{len(self._defs)}"
+        value = make_value(name, ty)
+        instr = self._defs[name] = make_instr(value, op, operands, attrs, span)
         self._current.append(instr)
         if self.hashcons:
             self._keys[key] = value
