@@ -103,14 +103,20 @@ def _union(ops, attrs, ctx):
 
 def _reach(ops, attrs, ctx):
     target, constraint = ops
-    both = join(target.approx, constraint.approx)
+    approx = join(target.approx, constraint.approx)
+    reasons = []
+    # both effects can hold at once (then over joined with under: invalid)
     if constraint.temporal:
-        return join(both, O), (f"the constraint {constraint.name} is temporal: the trace may"
-                               " leave its promise unkept, so the set is over")
+        approx = join(approx, O)
+        reasons.append(f"the constraint {constraint.name} is temporal: the trace may"
+                       " leave its promise unkept, so the set is over")
     if target.temporal and ctx.disturbance:
-        return join(both, U), (f"the target {target.name} is temporal under a disturbance:"
-                               " the controller cannot hedge between its branches (under)")
-    return both, f"static constraint: join of target and constraint ({both})"
+        approx = join(approx, U)
+        reasons.append(f"the target {target.name} is temporal under a disturbance:"
+                       " the controller cannot hedge between its branches (under)")
+    if not reasons:
+        return approx, f"static constraint: join of target and constraint ({approx})"
+    return approx, "; ".join(reasons)
 
 
 def _invariant(ops, attrs, ctx):

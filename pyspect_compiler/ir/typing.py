@@ -95,7 +95,9 @@ def infer(ctx: TypingContext, op_name: str, attrs: dict, operands: tuple,
     if dynamic:
         tube = approx
         if not ctx.tubes and opdef.fresh_horizon is not None:
-            tube = join(approx, opdef.fresh_horizon(attrs))
+            # One set over a fresh horizon stands for its tube only if nothing in it
+            # depends on t: a time-varying input is read from t = 0 again, not from t_k.
+            tube = Approx.INVALID if varying else join(approx, opdef.fresh_horizon(attrs))
     elif tubes:
         tube = join(direction, opdef.rule(_read(operands, True, forcing, defn), attrs, rctx)[0])
     else:
@@ -103,6 +105,9 @@ def infer(ctx: TypingContext, op_name: str, attrs: dict, operands: tuple,
     reason = why
     if direction is not _EXACT:
         reason += f"; {ctx.backend} computes {op_name} as {direction}"
+    if dynamic and varying and not ctx.tubes:
+        reason += ("; computed over a fresh horizon (tubes = false) it depends on t, so its"
+                   " one set does not stand for its tube at later times")
     if dynamic and tubes:
         for v in operands:
             if v.type.tube is not None:

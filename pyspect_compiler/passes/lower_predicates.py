@@ -15,6 +15,7 @@ A comparison without variables folds to universe or empty.
 
 from __future__ import annotations
 
+from ..diagnostics import CompileError
 from ..ir.affine import Affine, Chain, Interval
 from ..ir.builder import Builder
 from ..ir.core import Instr, Program, Value
@@ -53,8 +54,8 @@ def _constraints(pred: Interval | Chain) -> list[Constraint] | None:
     out: list[Constraint] = []
     for left, op, right in pairs:
         diff = left.plus(right.scaled(-1.0)) if op in ("<", "<=") else right.plus(left.scaled(-1))
-        if not diff.coeffs:
-            if diff.const > 0:
+        if not diff.coeffs:  # a constant comparison: diff < 0 (strict) or diff <= 0
+            if diff.const > 0 or (op in ("<", ">") and diff.const >= 0):
                 return None
             continue
         out.append((diff.coeffs, -diff.const))
@@ -96,12 +97,28 @@ def _complement(b: Builder, value: Value, span) -> Value | None:
     pieces = [b.defn(v) for v in instr.operands] if instr.op == "intersect" else [instr]
     if not all(p.op in ("box", "halfspace") for p in pieces):
         return None
+    constraints = [c for p in pieces for c in _as_constraints(p)]
+    _reject_empty_interior(constraints, span)
     outer: list[Value] = []
     for p in pieces:
         for coeffs, bound in _as_constraints(p):
             flipped = tuple((v, -c) for v, c in coeffs)
             outer.append(b.emit("halfspace", (), (("coeffs", flipped), ("bound", -bound)), span))
     return b.emit_nary("union", outer, span) if outer else b.emit("empty", span=span)
+
+
+def _reject_empty_interior(constraints: list[Constraint], span) -> None:
+    """Sets are closed, so a complement is the closure of the set-complement: exact up to
+    boundaries. A set without interior (`x in [0, 0]`, `a <= e` with `e <= a`) would
+    complement to the whole box, losing the set itself: refuse it instead."""
+    seen = {(tuple(sorted(coeffs)), bound) for coeffs, bound in constraints}
+    for coeffs, bound in seen:
+        opposite = (tuple(sorted((v, -c) for v, c in coeffs)), -bound)
+        if opposite in seen:
+            raise CompileError(
+                "cannot negate a predicate without interior: its closed complement would be"
+                " the whole state box", span,
+                hint="negate a set with interior, e.g. widen `x in [0, 0]` to `x in [-0.1, 0.1]`")
 
 
 def _as_constraints(instr: Instr) -> list[Constraint]:
