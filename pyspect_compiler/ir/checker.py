@@ -99,7 +99,16 @@ def _rejection(program: Program, block: SpecBlock, reasons: dict[Value, str],
     message = (f"spec `{block.name}` is rejected for {ctx.backend}:"
                f" {format_instr(origin)} is not a certificate")
     span = origin.span if origin.span.line else block.span
+    if block.span.line and not _within(span, block.span):
+        # CSE shared the construction with an earlier spec: point at this spec's own text
+        notes.append(f"the same construction is written at {span.location()} (computed once)")
+        span = block.span
     return CompileError(message, span, hint=hint, notes=tuple(notes))
+
+
+def _within(inner, outer) -> bool:
+    return ((outer.line, outer.col) <= (inner.line, inner.col)
+            and (inner.end_line, inner.end_col) <= (outer.end_line, outer.end_col))
 
 
 def _chain(program: Program, root: Value) -> list[Instr]:

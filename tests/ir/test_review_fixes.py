@@ -52,3 +52,11 @@ def test_reach_with_both_a_temporal_constraint_and_a_disturbed_temporal_target_i
     approx, why = OPS["until_d"].rule((t, c), {}, RuleContext(disturbance=True))
     assert approx is Approx.INVALID
     assert "the constraint %c is temporal" in why and "the target %t is temporal" in why
+
+
+def test_a_rejection_points_at_its_own_spec_when_cse_shared_the_culprit():
+    compiled = compile_formulas("hz", a="(F p) U q", b="r | (F p) U q")
+    errors = {name: v.error for name, v in compiled.verdicts.items()}
+    assert (errors["a"].span.line, errors["a"].span.col) == (12, 16)  # the U of spec a
+    assert (errors["b"].span.line, errors["b"].span.col) == (13, 1)   # spec b's declaration
+    assert errors["b"].notes[-1].endswith(":12:16 (computed once)")
