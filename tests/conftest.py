@@ -14,6 +14,9 @@ import pytest
 
 REPO = Path(__file__).resolve().parent.parent
 
+# The CLI keeps JAX's compilation cache on disk; tests leave the user's cache alone.
+os.environ.setdefault("PYSPECT_CACHE_DIR", "off")
+
 
 def pytest_addoption(parser: pytest.Parser) -> None:
     parser.addoption("--regen-golden", action="store_true", default=False,

@@ -78,6 +78,10 @@ def parse_state(text: str, names: tuple[str, ...], flag: str = "--at") -> dict[s
 
 
 def compile_for(args: argparse.Namespace, backend: str) -> tuple[Compiled, float]:
+    if backend == "hj":
+        from ..backends.hj.cache import enable_compilation_cache
+
+        enable_compilation_cache()
     start = time.perf_counter()
     spec_file = apply_overrides(parse_file(args.file), args.overrides)
     compiled = compile_spec(spec_file, backend, allow_over=args.allow_over)
