@@ -14,7 +14,6 @@ depends only on the program, not on the passes' internals.
 from __future__ import annotations
 
 from collections.abc import Iterable, Mapping
-from typing import Any
 
 from ..diagnostics import UNKNOWN_SPAN, Span
 from .core import Instr, Program, SpecBlock, Value, make_instr, make_value
@@ -100,9 +99,6 @@ class Builder:
 
     def defn(self, value: Value) -> Instr:
         return self._defs[value.name]
-
-    def attrs_of(self, value: Value) -> dict[str, Any]:
-        return self._defs[value.name].attr_dict
 
     # ------------------------------------------------------------ output
 

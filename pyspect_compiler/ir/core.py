@@ -105,17 +105,6 @@ class Program:
     def defs(self) -> dict[Value, Instr]:
         return {i.result: i for i in self.instrs()}
 
-    @cached_property
-    def use_counts(self) -> dict[Value, int]:
-        """How many operand slots and spec roots read each value."""
-        counts: dict[Value, int] = {}
-        for i in self.instrs():
-            for v in i.operands:
-                counts[v] = counts.get(v, 0) + 1
-        for b in self.blocks:
-            counts[b.root] = counts.get(b.root, 0) + 1
-        return counts
-
     def block(self, name: str) -> SpecBlock:
         return next(b for b in self.blocks if b.name == name)
 

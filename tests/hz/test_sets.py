@@ -137,3 +137,17 @@ def test_complement_of_a_set_with_a_pinned_factor(ctx):
                                         np.array([[0.0, 0.0, 1.0]]), np.zeros((1, 0)),
                                         np.array([1.0]))
     _check(ctx, rt.complement(ctx, full), lambda z: -in_a(z), _samples(100, 5))
+
+
+def test_minkowski_sum_of_a_union_and_a_box_against_sampling(ctx):
+    from pyspect_compiler.backends.hz.runtime.ops import minkowski_sum
+    from pyspect_compiler.backends.hz.runtime.zonotope import box_set
+
+    two = rt.union(ctx, box_set(np.array([-3.0, -1.0]), np.array([-2.0, 1.0])),
+                   box_set(np.array([2.0, -1.0]), np.array([3.0, 1.0])))
+    total = minkowski_sum(two, box_set(np.array([-0.5, -0.5]), np.array([0.5, 0.5])))
+    rng = np.random.default_rng(4)
+    for z in rng.uniform([-4.5, -2.5], [4.5, 2.5], size=(120, 2)):
+        truth = 1.5 <= abs(z[0]) <= 3.5 and abs(z[1]) <= 1.5
+        if min(abs(abs(z[0]) - 1.5), abs(abs(z[0]) - 3.5), abs(abs(z[1]) - 1.5)) > 1e-3:
+            assert contains(total, z) == truth, z
