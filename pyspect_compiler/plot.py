@@ -17,6 +17,7 @@ from .diagnostics import CompileError, Span
 from .frontend.ast import SpecFile
 
 COLORS = {"hj": "tab:green", "hz": "tab:blue"}
+OBSTACLE = "tab:red"  # props drawn with --show, as D in the paper's Fig. 5
 
 
 def _matplotlib():
@@ -89,8 +90,9 @@ def plot_times(spec_file: SpecFile, count: int = 3) -> list[float]:
     return [0.0] if count == 1 or horizon == 0 else list(np.linspace(0, 0.875 * horizon, count))
 
 
-def _draw(ax, backend: str, result: Any, t: float, dims, fixed) -> None:
-    color = COLORS.get(backend, "tab:orange")
+def _draw(ax, backend: str, result: Any, t: float, dims, fixed, color: str | None = None
+          ) -> None:
+    color = color or COLORS.get(backend, "tab:orange")
     if backend == "hj":
         a0, a1, plane = hj_slice(result, t, dims, fixed)
         if np.any(plane <= 0):
@@ -103,8 +105,12 @@ def _draw(ax, backend: str, result: Any, t: float, dims, fixed) -> None:
 
 
 def plot_results(results: Mapping[str, Mapping[str, Any]], spec_file: SpecFile, path: str,
-                 times: Sequence[float] | None = None, slice_text: str | None = None) -> str:
-    """Plot {backend: {spec: result}} to `path`: one row per spec, one column per time."""
+                 times: Sequence[float] | None = None, slice_text: str | None = None,
+                 shown: tuple[str, Mapping[str, Any]] | None = None) -> str:
+    """Plot {backend: {spec: result}} to `path`: one row per spec, one column per time.
+
+    `shown` = (backend, {prop: result}): props drawn in red on every panel.
+    """
     plt = _matplotlib()
     dims, fixed = parse_slice(slice_text, spec_file)
     times = list(times) if times is not None else plot_times(spec_file)
@@ -125,6 +131,8 @@ def plot_results(results: Mapping[str, Mapping[str, Any]], spec_file: SpecFile, 
             for backend, per in results.items():
                 if spec in per:
                     _draw(ax, backend, per[spec], t, dims, fixed)
+            for prop in (shown[1].values() if shown else ()):
+                _draw(ax, shown[0], prop, t, dims, fixed, color=OBSTACLE)
             ax.set_xlim(states[dims[0]].lo, states[dims[0]].hi)
             ax.set_ylim(states[dims[1]].lo, states[dims[1]].hi)
             ax.set_xlabel(states[dims[0]].name)
@@ -140,16 +148,14 @@ def plot_results(results: Mapping[str, Mapping[str, Any]], spec_file: SpecFile, 
 
 
 def plot_tube_3d(result: Any, spec_file: SpecFile, path: str, slice_text: str | None = None,
-                 obstacle: Any = None) -> str:
+                 obstacles: Sequence[Any] = ()) -> str:
     """An hj set over (state, state, t): its boundary at each time sample, stacked (Fig. 5)."""
     plt = _matplotlib()
     dims, fixed = parse_slice(slice_text, spec_file)
     states = spec_file.system.states
     fig = plt.figure(figsize=(7.5, 6))
     ax = fig.add_subplot(projection="3d")
-    for res, color in ((result, "tab:green"), (obstacle, "tab:red")):
-        if res is None:
-            continue
+    for res, color in [(result, COLORS["hj"])] + [(o, OBSTACLE) for o in obstacles]:
         for t in np.asarray(res.times):
             a0, a1, plane = hj_slice(res, float(t), dims, fixed)
             if np.any(plane <= 0) and np.any(plane > 0):

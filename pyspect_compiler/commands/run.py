@@ -10,6 +10,7 @@ constraints), membership of `--at`, a boundary warning; `--save`, `--plot`,
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import pathlib
 import resource
@@ -22,6 +23,7 @@ from ..backends.options import BACKENDS, apply_overrides
 from ..compiler import Compiled, compile_spec
 from ..diagnostics import CompileError, Span
 from ..frontend import parse_file
+from ..frontend.ast import PropRef, SpecDecl, SpecFile
 from .common import add_spec_args
 
 
@@ -49,6 +51,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                         help="save the set (.npz); several specs: NPZ_<spec>.npz")
     parser.add_argument("--fraction", action="store_true",
                         help="hz: also compute the fraction of a grid inside (one LP a point)")
+    parser.add_argument("--show", metavar="PROP,..",
+                        help="with --plot: also draw these props (e.g. an obstacle) in red")
     parser.set_defaults(func=run)
 
 
@@ -83,13 +87,32 @@ def compile_for(args: argparse.Namespace, backend: str) -> tuple[Compiled, float
 
         enable_compilation_cache()
     start = time.perf_counter()
-    spec_file = apply_overrides(parse_file(args.file), args.overrides)
+    spec_file = with_shown_props(apply_overrides(parse_file(args.file), args.overrides),
+                                 getattr(args, "show", None))
     compiled = compile_spec(spec_file, backend, allow_over=args.allow_over)
     return compiled, time.perf_counter() - start
 
 
+SHOW = "show:"  # prefix of the extra specs that realize props only to draw them
+
+
+def with_shown_props(spec_file: SpecFile, text: str | None) -> SpecFile:
+    """The file with one extra spec `show:P = P` per prop to draw (realized with the rest)."""
+    if not text:
+        return spec_file
+    names = [p.name for p in spec_file.props]
+    span = Span("<--show>", 1, 1, 1, len(text) + 1, source=text)
+    extra = []
+    for name in (n.strip() for n in text.split(",")):
+        if name not in names:
+            raise CompileError(f"no prop named {name!r} to show", span,
+                               hint=f"props in this file: {', '.join(names) or 'none'}")
+        extra.append(SpecDecl(SHOW + name, PropRef(name)))
+    return dataclasses.replace(spec_file, specs=spec_file.specs + tuple(extra))
+
+
 def requested(compiled: Compiled, args: argparse.Namespace) -> list[str]:
-    names = [b.name for b in compiled.ir.blocks]
+    names = [b.name for b in compiled.ir.blocks if not b.name.startswith(SHOW)]
     for name in args.spec or ():
         if name not in names:
             raise CompileError(f"no spec named {name!r}", compiled.spec_file.span,
@@ -183,7 +206,9 @@ def run(args: argparse.Namespace) -> int:
     compiled, compile_s = compile_for(args, args.backend)
     names = requested(compiled, args)
     accepted = [n for n in names if compiled.verdicts[n].accepted]
-    realized = run_compiled(compiled, accepted, progress_printer()) if accepted else None
+    shown = [b.name for b in compiled.ir.blocks if b.name.startswith(SHOW)]
+    realized = (run_compiled(compiled, accepted + shown, progress_printer())
+                if accepted else None)
     timing = timings(compile_s, realized)
     reports = []
     for name in names:
@@ -196,20 +221,28 @@ def run(args: argparse.Namespace) -> int:
     for r in reports:
         print(json.dumps(r)) if args.json else print_report(r)
     if args.plot and realized:
-        write_plots(compiled, realized.results, args)
+        results = {n: r for n, r in realized.results.items() if not n.startswith(SHOW)}
+        extras = {n[len(SHOW):]: r for n, r in realized.results.items() if n.startswith(SHOW)}
+        write_plots(compiled, results, args, extras)
     return 0 if len(accepted) == len(names) else 2
 
 
-def write_plots(compiled: Compiled, results: dict, args: argparse.Namespace) -> None:
-    """The sets at a few times; for hj with more than two states also the (x, y, t) view."""
+def write_plots(compiled: Compiled, results: dict, args: argparse.Namespace,
+                shown: dict | None = None) -> None:
+    """The sets at a few times; for hj with more than two states also the (x, y, t) view.
+
+    `shown` maps prop names to realized props, drawn in red over every panel.
+    """
     from ..plot import plot_results, plot_tube_3d
 
     spec_file = compiled.spec_file
     plot_results({compiled.backend: results}, spec_file, args.plot, times=args.times,
-                 slice_text=args.slice)
+                 slice_text=args.slice, shown=(compiled.backend, shown or {}))
     written = [args.plot]
     if compiled.backend == "hj" and len(spec_file.system.states) > 2:
         for name, result in results.items():
             path = save_path(args.plot, f"{name}_xyt", True)
-            written.append(str(plot_tube_3d(result, spec_file, str(path), args.slice)))
+            obstacles = list((shown or {}).values())
+            written.append(str(plot_tube_3d(result, spec_file, str(path), args.slice,
+                                            obstacles)))
     print(f"plots: {', '.join(map(str, written))}", file=sys.stderr)

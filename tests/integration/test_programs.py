@@ -241,3 +241,23 @@ def test_hz_under_reduction_runs_and_stays_inside_the_exact_set():
     inside = [p for p in points if small.contains(p)]
     assert len(inside) > 10
     assert all(exact.contains(p) for p in inside)
+
+
+def test_show_draws_a_prop_in_red_without_reporting_it(capsys, tmp_path):
+    import matplotlib.image
+
+    plot = tmp_path / "shown.png"
+    code, reports = run_json(capsys, "run", DI, "--backend", "hz", "--spec", "safe", "--json",
+                             "--plot", str(plot), "--show", "p", "--times", "0")
+    assert code == 0 and [r["spec"] for r in reports] == ["safe"]
+    pixels = matplotlib.image.imread(str(plot))[..., :3]
+    reddish = (pixels[..., 0] > 0.85) & (pixels[..., 1] < 0.75) & (pixels[..., 2] < 0.75)
+    assert reddish.sum() > 500  # the strip p, drawn over the G p set
+
+
+def test_show_of_an_unknown_prop_is_a_diagnostic(capsys):
+    code = main(["run", DI, "--backend", "hz", "--spec", "safe", "--show", "obstacle"])
+    err = capsys.readouterr().err.splitlines()
+    assert code == 2
+    assert err[0] == "<--show>:1:1: error: no prop named 'obstacle' to show"
+    assert err[-1] == "hint: props in this file: p"
