@@ -13,15 +13,18 @@ from ..diagnostics import CompileError
 from .codegen import emit_module, load_module
 
 
+def no_such_spec(compiled: Any, name: str, known: Sequence[str]) -> CompileError:
+    return CompileError(f"no spec named {name!r}", compiled.spec_file.span,
+                        hint=f"specs in this file: {', '.join(known)}")
+
+
 def accepted_specs(compiled: Any, specs: Sequence[str] | None = None) -> list[str]:
     """The requested specs (all by default), in file order; CompileError for a rejected one."""
     names = list(specs) if specs else [b.name for b in compiled.ir.blocks]
     for name in names:
         verdict = compiled.verdicts.get(name)
         if verdict is None:
-            raise CompileError(f"no spec named {name!r}", compiled.spec_file.span,
-                               hint="specs in this file: "
-                                    + ", ".join(b.name for b in compiled.ir.blocks))
+            raise no_such_spec(compiled, name, [b.name for b in compiled.ir.blocks])
         if not verdict.accepted:
             raise verdict.error
     return names

@@ -18,7 +18,7 @@ import numpy as np
 from ..backends.execute import run_compiled
 from ..backends.options import BACKENDS
 from ..diagnostics import CompileError
-from .run import add_common, compile_for, report, timings
+from .run import add_common, compile_for, report, requested, timings
 
 SAMPLE = 2000  # grid points tested by LP when the system is not 2-D
 
@@ -77,9 +77,7 @@ def run(args: argparse.Namespace) -> int:
     rows, results = [], {}
     for backend in _backends(args.backends):
         compiled, compile_s = compile_for(args, backend)
-        if name not in compiled.verdicts:
-            raise CompileError(f"no spec named {name!r}", compiled.spec_file.span,
-                               hint="specs: " + ", ".join(compiled.verdicts))
+        requested(compiled, args)  # the one spec must exist
         result = realized = None
         if compiled.verdicts[name].accepted:
             realized = run_compiled(compiled, [name])

@@ -18,8 +18,8 @@ import sys
 import time
 from typing import Any
 
-from ..backends.execute import run_compiled
-from ..backends.options import BACKENDS, apply_overrides
+from ..backends.execute import no_such_spec, run_compiled
+from ..backends.options import BACKENDS, apply_overrides, backend_options
 from ..compiler import Compiled, compile_spec
 from ..diagnostics import CompileError, Span
 from ..frontend import parse_file
@@ -115,8 +115,7 @@ def requested(compiled: Compiled, args: argparse.Namespace) -> list[str]:
     names = [b.name for b in compiled.ir.blocks if not b.name.startswith(SHOW)]
     for name in args.spec or ():
         if name not in names:
-            raise CompileError(f"no spec named {name!r}", compiled.spec_file.span,
-                               hint=f"specs in this file: {', '.join(names)}")
+            raise no_such_spec(compiled, name, names)
     return list(args.spec) if args.spec else names
 
 
@@ -159,8 +158,6 @@ def report(compiled: Compiled, name: str, result: Any, timing: dict, args) -> di
 
 def _grid_for_fraction(compiled: Compiled) -> tuple[int, ...]:
     """hz fractions are counted on the hj grid of the same file, so the two compare."""
-    from ..backends.options import backend_options
-
     return tuple(backend_options(compiled.spec_file, "hj")["grid"])
 
 

@@ -31,14 +31,19 @@ def hj_safe():
     return compiled, compiled.run(specs=["safe"]).results["safe"]
 
 
-def test_generated_hj_module_runs_alone_and_matches_the_api(hj_safe, tmp_path):
-    compiled, api_result = hj_safe
-    program = tmp_path / "prog.py"
+def run_generated(compiled, tmp_path: Path) -> tuple[subprocess.CompletedProcess, Path]:
+    """Emit `safe` as a module, run it as its own process with --out; (process, npz path)."""
+    program, out = tmp_path / "prog.py", tmp_path / "result.npz"
     program.write_text(emit(compiled, ["safe"]))
-    out = tmp_path / "result.npz"
     done = subprocess.run([sys.executable, str(program), "--out", str(out)],
                           capture_output=True, text=True, timeout=300)
     assert done.returncode == 0, done.stderr
+    return done, out
+
+
+def test_generated_hj_module_runs_alone_and_matches_the_api(hj_safe, tmp_path):
+    compiled, api_result = hj_safe
+    done, out = run_generated(compiled, tmp_path)
     assert done.stdout.startswith("safe: fraction inside at t=0: ")
     saved = np.load(out)
     assert sorted(saved.files) == ["axis_v", "axis_x", "times", "tube", "value"]
@@ -61,12 +66,7 @@ def test_hj_safe_set_is_sound_against_the_analytic_set(hj_safe):
 def test_generated_hz_module_runs_alone_and_matches_the_api(tmp_path):
     compiled = compile_spec(DI, backend="hz", spec="safe")
     api = compiled.run(specs=["safe"]).results["safe"]
-    program = tmp_path / "prog.py"
-    program.write_text(emit(compiled, ["safe"]))
-    out = tmp_path / "hz.npz"
-    done = subprocess.run([sys.executable, str(program), "--out", str(out)],
-                          capture_output=True, text=True, timeout=300)
-    assert done.returncode == 0, done.stderr
+    done, out = run_generated(compiled, tmp_path)
     assert done.stdout.splitlines()[0] == (
         "safe: 242 continuous generators, 0 binary generators, 160 constraints")
     saved = np.load(out)
