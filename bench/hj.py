@@ -25,8 +25,8 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 from pyspect_compiler.backends.hj import runtime as rt  # noqa: E402
-from tests.hj import oracle  # noqa: E402
-from tests.hj.systems import double_integrator, stays_in_strip  # noqa: E402
+from tests.backends.hj import oracle  # noqa: E402
+from tests.backends.hj.systems import double_integrator, stays_in_strip  # noqa: E402
 
 HORIZON, SAMPLES = 40.0, 41
 

@@ -25,7 +25,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 from pyspect_compiler.backends.hz import runtime as rt  # noqa: E402
 from pyspect_compiler.backends.hz.runtime.milp import contains  # noqa: E402
 from pyspect_compiler.backends.hz.runtime.reduce import reduce_exact  # noqa: E402
-from tests.hz.oracles import double_integrator, zonoopt_always  # noqa: E402
+from tests.backends.hz.oracles import double_integrator, zonoopt_always  # noqa: E402
 
 P_LO, P_HI = np.array([-50.0, -10.0]), np.array([50.0, 10.0])
 QUERY = np.array([70.0, -4.0])          # near both sets' boundaries

@@ -44,7 +44,7 @@ LO, HI = np.array([-50.0, -3.5, -0.5, 10.0]), np.array([350.0, 3.5, 0.5, 30.0])
 WHEELBASE, A_BOX, DELTA_BOX = 2.7, (-2.0, 2.0), (-0.3, 0.3)
 # pyspect 1.2 on this kind of machine (DESIGN.md §8), not rerun here
 # the TVD-RK order paired with each scheme, as in hj_reachability's presets
-# (tests/hj/oracle.py; not imported here: it would load hj_reachability into our process)
+# (tests/backends/hj/oracle.py; not imported here: it would load hj_reachability into our process)
 INTEGRATOR = {"first": "rk1", "eno2": "rk2", "weno3": "rk3", "weno5": "rk3"}
 PYSPECT_REFERENCE = "pyspect 1.2 (DESIGN.md §8, not rerun): 232 s, 2.6 GB"
 
@@ -88,7 +88,7 @@ def peer(grid: tuple, samples: int, accuracy: str, repeats: int, budget: float) 
     import hj_reachability as hj
     import jax.numpy as jnp
 
-    from tests.hj.oracle import PRESETS
+    from tests.backends.hj.oracle import PRESETS
 
     class Bicycle(hj.Dynamics):
         """x' = v cos(theta), y' = v sin(theta), theta' = v tan(delta) / L, v' = a."""

@@ -41,8 +41,8 @@ def _solve(Z: HybridZonotope, A: sp.csr_array, b: np.ndarray, cost: np.ndarray):
     integrality = np.concatenate([np.zeros(Z.ngc), np.ones(Z.ngb)])
     cons = [LinearConstraint(A, b, b)] if A.shape[0] else []
     # HiGHS (scipy 1.17) misreports some feasible problems of these sets infeasible,
-    # with presolve on (tests/hz/test_temporal.py::test_until_against_lp) and off
-    # (a 10-step G (q U p) over an until tube, tests/hz/test_always_until.py). A
+    # with presolve on (tests/backends/hz/test_temporal.py::test_until_against_lp) and off
+    # (a 10-step G (q U p) over an until tube, tests/backends/hz/test_always_until.py). A
     # feasible answer carries a certificate, so an "infeasible" gets a second opinion
     # with presolve on, kept only if its solution checks.
     res = milp(cost, constraints=cons, integrality=integrality, bounds=Bounds(lo, hi),

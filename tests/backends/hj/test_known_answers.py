@@ -133,7 +133,7 @@ def test_the_compiled_model_of_the_paper_spec_runs_like_the_hand_built_one():
 
     from .systems import double_integrator
 
-    spec = Path(__file__).resolve().parents[2] / "specs" / "double_integrator.spec"
+    spec = Path(__file__).resolve().parents[3] / "specs" / "double_integrator.spec"
     program = lambda c: {"safe": rt.rci(c, rt.box(c, {"x": (-50.0, 50.0)}))}  # noqa: E731
     values = []
     for model in (hj_system(parse_file(spec).system), double_integrator()):
