@@ -6,6 +6,7 @@ from __future__ import annotations
 import json
 import subprocess
 import sys
+from collections.abc import Mapping
 from pathlib import Path
 
 import numpy as np
@@ -14,6 +15,8 @@ import pytest
 from pyspect_compiler import compile_spec
 from pyspect_compiler.backends.execute import emit
 from pyspect_compiler.cli import main
+
+from .hz.oracles import double_integrator, lp_max_ray, stay_lp
 
 REPO = Path(__file__).resolve().parents[2]
 DI = str(REPO / "specs" / "double_integrator.spec")
@@ -41,35 +44,64 @@ def run_generated(compiled, tmp_path: Path) -> tuple[subprocess.CompletedProcess
     return done, out
 
 
-def test_generated_hj_module_runs_alone_and_matches_the_api(hj_safe, tmp_path):
+def test_generated_hj_module_runs_alone_and_its_set_is_the_analytic_one(hj_safe, tmp_path):
+    """The standalone module's saved set, checked against DESIGN's analytic set (not against
+    the API, which runs the very same text): a bound emitted wrong shows here."""
     compiled, api_result = hj_safe
     done, out = run_generated(compiled, tmp_path)
     assert done.stdout.startswith("safe: fraction inside at t=0: ")
     saved = np.load(out)
     assert sorted(saved.files) == ["axis_v", "axis_x", "times", "tube", "value"]
-    np.testing.assert_allclose(saved["value"], api_result.values, atol=1e-6)
     np.testing.assert_allclose(saved["axis_x"], np.linspace(-100, 100, 41))
+    x, v = np.meshgrid(saved["axis_x"], saved["axis_v"], indexing="ij")
+    inside = saved["value"] <= 0
+    assert not np.any(inside & (np.abs(x) > 50))  # G p lies in p, with no grid slack
+    assert np.mean(inside == analytic_safe(x, v)) > 0.99  # a 10 % wider p agrees on 0.95
+    np.testing.assert_allclose(saved["value"], api_result.values, atol=1e-6)
 
 
 def test_hj_safe_set_is_sound_against_the_analytic_set(hj_safe):
     _, result = hj_safe
     x, v = np.meshgrid(*result.grid.axes, indexing="ij")
     inside = result.at(0.0) <= 0
+    assert not np.any(inside & (np.abs(x) > 50))  # inside p exactly: the box bound is no slack
     # under-approximation: a point inside must be truly safe, up to one cell of the grid
     hx, hv = 200 / 40, 20 / 40
     truly_outside = ~(analytic_safe(x - hx, v) | analytic_safe(x + hx, v)
                       | analytic_safe(x, v - hv) | analytic_safe(x, v + hv))
     assert not np.any(inside & truly_outside)
-    assert np.mean(inside == analytic_safe(x, v)) > 0.95
+    assert np.mean(inside == analytic_safe(x, v)) > 0.99
 
 
-def test_generated_hz_module_runs_alone_and_matches_the_api(tmp_path):
+def saved_hz_contains(saved: Mapping[str, np.ndarray], z: np.ndarray) -> bool:
+    """Membership in a saved hz set without binaries, read from the file format alone:
+    is there xi in [-1, 1]^ng with Gc xi + c = z and Ac xi = b? (one LP)"""
+    from scipy.optimize import linprog
+
+    assert saved["Gb"].shape[1] == 0 and saved["Ab"].shape[1] == 0
+    A_eq = np.vstack([saved["Gc"], saved["Ac"]])
+    b_eq = np.concatenate([z - saved["c"], saved["b"]])
+    res = linprog(np.zeros(A_eq.shape[1]), A_eq=A_eq, b_eq=b_eq, bounds=(-1, 1),
+                  method="highs")
+    return res.status == 0
+
+
+def test_generated_hz_module_runs_alone_and_its_set_is_the_exact_one(tmp_path):
+    """The standalone module's saved set against an exact LP over u_0..u_79 (DESIGN §8), at
+    points 0.5 % inside and outside its boundary: a bound emitted wrong shows here."""
     compiled = compile_spec(DI, backend="hz", spec="safe")
     api = compiled.run(specs=["safe"]).results["safe"]
     done, out = run_generated(compiled, tmp_path)
     assert done.stdout.splitlines()[0] == (
         "safe: 242 continuous generators, 0 binary generators, 160 constraints")
     saved = np.load(out)
+    Au, Az, rhs = stay_lp(double_integrator(), 80, lambda k: np.array([-50.0, -10.0]),
+                          lambda k: np.array([50.0, 10.0]))
+    for theta in np.linspace(0, 2 * np.pi, 24, endpoint=False):
+        direction = np.array([50 * np.cos(theta), 10 * np.sin(theta)])
+        r = lp_max_ray(Au, Az, rhs, direction)
+        assert saved_hz_contains(saved, 0.995 * r * direction), theta
+        assert not saved_hz_contains(saved, 1.005 * r * direction), theta
     for key, matrix in api.set.dense().items():
         np.testing.assert_array_equal(saved[key], matrix)
 

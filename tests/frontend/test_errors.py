@@ -2,9 +2,16 @@
 
 from __future__ import annotations
 
+import ast
+import re
+from pathlib import Path
+
 import pytest
 
+import pyspect_compiler
 from pyspect_compiler import CompileError, parse
+from pyspect_compiler.backends.options import apply_overrides
+from pyspect_compiler.frontend import parse_file
 
 SYS = ("system s { state x in [0, 1]; state y in [0, 1]; input u in [0, 1];"
        " disturbance d in [0, 1]; x' = u; y' = x; }\n")
@@ -91,6 +98,15 @@ CASES = [
     ("backend hz { dt = -0.5; }", 1, 14, "option 'dt' needs a number > 0"),
     ("backend hj { cfl = 0.5; cfl = 0.6; }", 1, 25, "duplicate option 'cfl'"),
     ("backend hj { }\nbackend hj { }", 2, 9, "duplicate backend block 'hj'"),
+    ('backend hj { accuracy = "\\q"; }', 1, 25, "malformed string escape"),
+    # constants and numbers
+    ("const a = 1e999;", 1, 11, "number 1e999 is too large"),
+    ("const a = 1e300 * 1e300;", 1, 11, "constant expression overflows"),
+    ("const a = (-8) ^ 0.5;", 1, 11, "-8 ^ 0.5 is not a real number"),
+    ("spec q = true;\nprop p = q < 1;", 2, 10,
+     "spec 'q' cannot be used in an arithmetic expression"),
+    ("system s { }", 1, 8, "system 's' has no states"),
+    ("spec s = " + "G " * 20000 + "true;", 1, 1, "expression nested too deeply"),
 ]
 
 
@@ -106,8 +122,52 @@ def test_bad_input_is_reported_at_its_position(source, line, col, message):
     assert "\n" not in err.hint
 
 
-def test_there_are_at_least_25_distinct_cases():
-    assert len({c[3] for c in CASES}) >= 25
+def raised_messages() -> list[tuple[str, str]]:
+    """(where, pattern) for every literal message the front end raises a CompileError with:
+    an f-string's fields become `.+`; messages held in variables are not literals."""
+    package = Path(pyspect_compiler.__file__).parent
+    modules = sorted((package / "frontend").glob("*.py")) + sorted(package.rglob("options.py"))
+    found = []
+    for module in modules:
+        for node in ast.walk(ast.parse(module.read_text(encoding="utf-8"))):
+            name = getattr(node, "func", None)
+            if not (isinstance(node, ast.Call) and node.args
+                    and getattr(name, "id", getattr(name, "attr", None)) == "CompileError"):
+                continue
+            first = node.args[0]
+            parts = first.values if isinstance(first, ast.JoinedStr) else [first]
+            if all(isinstance(p, ast.Constant | ast.FormattedValue) for p in parts) and (
+                    isinstance(first, ast.JoinedStr) or isinstance(first.value, str)):
+                pattern = "".join(re.escape(p.value) if isinstance(p, ast.Constant) else ".+"
+                                  for p in parts)
+                found.append((f"{module.name}:{node.lineno}", pattern))
+    return found
+
+
+def outside_parse_messages(tmp_path: Path) -> list[str]:
+    """Diagnostics reached before or beside `parse(text)`: reading a file, --set."""
+    spec_file = parse(SYS)
+    latin1 = tmp_path / "latin1.spec"
+    latin1.write_bytes("prop p = x in [0, 1]; // \xe9".encode("latin-1"))
+    attempts = [lambda: parse_file(str(latin1)), lambda: parse_file(str(tmp_path / "none")),
+                lambda: apply_overrides(spec_file, ["hj.grid="]),
+                lambda: apply_overrides(spec_file, ["grid"])]
+    return [pytest.raises(CompileError, attempt).value.message for attempt in attempts]
+
+
+# Lark's last resort, for an UnexpectedInput that is neither a token nor the end of the
+# input; no spec text is known to reach it.
+UNREACHED = {"syntax error"}
+
+
+def test_every_diagnostic_the_front_end_raises_has_a_case(tmp_path):
+    messages = [c[3] for c in CASES] + outside_parse_messages(tmp_path)
+    raised = raised_messages()
+    assert len(raised) > 40  # the scan sees the front end's raise sites
+    missing = [where for where, pattern in raised
+               if pattern not in map(re.escape, UNREACHED)
+               and not any(re.fullmatch(pattern, m, re.DOTALL) for m in messages)]
+    assert missing == []
 
 
 def test_rendered_diagnostic_has_location_source_line_caret_and_hint():

@@ -56,10 +56,17 @@ def test_exact_reduction_detects_an_inconsistent_zero_row(ctx):
 
 
 def test_under_reduction_is_a_subset(ctx):
+    """16 of G p's 20 factors: with its 12 constraint rows that leaves the 4 degrees of
+    freedom of a set with interior (at 13 or fewer the subset has none and the sample
+    below would be empty: a subset, but a vacuous check)."""
     g = rt.always_d(ctx, rt.box(ctx, {"x": (-50, 50)})).sets[0]
-    r = reduce_under(g, max_generators=10)
-    assert r.ngc == 10
-    inside = [z for z in _points(7, 300) if contains(r, z)]
+    assert g.sizes() == (20, 0, 12)
+    r = reduce_under(g, max_generators=16)
+    assert r.ngc == 16
+    points = _points(7, 300)
+    inside = [z for z in points if contains(r, z)]
+    in_exact = [z for z in points if contains(g, z)]
+    assert len(inside) >= 0.5 * len(in_exact) > 50  # a real subset, not an empty one
     assert all(contains(g, z) for z in inside)
 
 
@@ -101,7 +108,27 @@ def test_precheck_skips_exactly_the_sets_the_full_pass_leaves_alone(ctx):
         if not skipped[name]:
             assert quick.sizes() == full.sizes(), name
     # the implied bounds found by hand: G p's rows bind; x0 + x1 = 0.5 implies neither
-    # box, 3 x0 + x1 = 0.5 implies |x0| <= 1/2; x <= 50 implies the x factor's box
-    assert skipped == {"G p": True, "G F p": False, "q U p": skipped["q U p"],
-                       "halfspace": False, "union": skipped["union"], "free factor": True,
-                       "unused factor": False, "zero row": False}
+    # box, 3 x0 + x1 = 0.5 implies |x0| <= 1/2; x <= 50 implies the x factor's box.
+    # q U p: the one box a row implies is a binary's (its last row reads xi_b = 1), and
+    # binaries are never solved for; union: no row implies any box (`removable` below).
+    assert skipped == {"G p": True, "G F p": False, "q U p": True, "halfspace": False,
+                       "union": True, "free factor": True, "unused factor": False,
+                       "zero row": False}
+
+
+def removable(Z) -> bool:
+    """The docstring's rules read off the dense matrices: an all-zero row, a factor that
+    appears nowhere, or a continuous factor j whose box row i implies
+    (|b_i| + sum_{l != j} |a_il| <= |a_ij|)."""
+    d = Z.dense()
+    A, G, b = np.hstack([d["Ac"], d["Ab"]]), np.hstack([d["Gc"], d["Gb"]]), d["b"]
+    if np.any(np.abs(A).sum(axis=1) == 0) or np.any(np.abs(A).sum(0) + np.abs(G).sum(0) == 0):
+        return True
+    row_abs = np.abs(A[:, :Z.ngc])
+    others = np.abs(b)[:, None] + np.abs(A).sum(axis=1)[:, None] - row_abs
+    return bool(np.any((row_abs > 0) & (others <= row_abs)))
+
+
+def test_precheck_agrees_with_the_rules_read_off_the_dense_matrices(ctx):
+    for name, Z in _precheck_cases(ctx):
+        assert (reduce_exact(Z) is Z) == (not removable(Z)), name
