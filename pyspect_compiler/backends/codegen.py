@@ -19,6 +19,7 @@ import types
 from collections.abc import Sequence
 from typing import Any
 
+from ..ir.attrs import KINDS
 from ..ir.core import Instr, Program, Value
 from ..ir.ops import OPS
 
@@ -43,16 +44,10 @@ def program_instrs(program: Program, specs: Sequence[str]) -> list[Instr]:
 
 
 def _attr_args(instr: Instr) -> list[str]:
-    a = instr.attr_dict
-    if instr.op == "box":
-        return ["{" + ", ".join(f"{k!r}: ({float(lo)!r}, {float(hi)!r})"
-                                for k, lo, hi in a["bounds"]) + "}"]
-    if instr.op == "halfspace":
-        coeffs = "{" + ", ".join(f"{k!r}: {float(c)!r}" for k, c in a["coeffs"]) + "}"
-        return [coeffs, repr(float(a["bound"]))]
-    if "strong" in a:
-        return [f"strong={bool(a['strong'])!r}"]
-    return []
+    """Each attribute in its kind's Python literal, in schema order (a flag by keyword)."""
+    kinds = dict(OPS[instr.op].attrs)
+    return [f"{k}={KINDS[kinds[k]].python(v)}" if KINDS[kinds[k]].keyword
+            else KINDS[kinds[k]].python(v) for k, v in instr.attrs]
 
 
 def _source_comment(instr: Instr) -> str:

@@ -20,8 +20,18 @@ from .core import Instr, Program, SpecBlock, Value, make_instr, make_value
 from .ops import OPS
 from .typing import IDEAL, TypingContext, infer, structural_type
 
-# (op, n-ary?, operand count) per op, derived from the op table once: emit's arity test
-_SHAPES = {name: (opdef, opdef.nary, len(opdef.operands)) for name, opdef in OPS.items()}
+
+class _Shapes(dict):
+    """(op, n-ary?, operand count) per op, derived from the op table on first use (an op
+    registered at run time included): emit's arity test."""
+
+    def __missing__(self, name: str) -> tuple:
+        opdef = OPS[name]
+        shape = self[name] = (opdef, opdef.nary, len(opdef.operands))
+        return shape
+
+
+_SHAPES = _Shapes()
 
 
 class Builder:

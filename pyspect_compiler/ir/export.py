@@ -11,8 +11,10 @@ from typing import Any
 
 import networkx as nx
 
+from .attrs import KINDS
 from .core import Instr, Program
-from .printer import format_attrs, format_instr
+from .ops import OPS
+from .printer import format_instr
 
 
 def instr_json(instr: Instr) -> dict[str, Any]:
@@ -25,14 +27,8 @@ def instr_json(instr: Instr) -> dict[str, Any]:
 
 
 def _attrs_json(instr: Instr) -> dict[str, Any]:
-    a = instr.attr_dict
-    if instr.op == "box":
-        return {"bounds": {s: [lo, hi] for s, lo, hi in a["bounds"]}}
-    if instr.op == "halfspace":
-        return {"coeffs": dict(a["coeffs"]), "bound": a["bound"]}
-    if instr.op == "prop":
-        return {"pred": format_attrs(instr)}
-    return dict(a)
+    kinds = dict(OPS[instr.op].attrs)
+    return {k: KINDS[kinds[k]].json(v) for k, v in instr.attrs}
 
 
 def program_json(program: Program) -> dict[str, Any]:

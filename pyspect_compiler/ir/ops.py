@@ -1,43 +1,48 @@
-"""THE op table: every op of the IR, once.
+"""THE op table: every op of the IR and every fact about it, once.
 
-Each entry gives the op's name, family (logic | set), operand names (a
-single "*" means n-ary, at least two), attribute schema, whether its result is
-temporal, whether it reads its operands over time (a dynamic op), what one set
-computed over a fresh horizon stands for (hz `tubes = false`), and its
-transfer rule for the approximation type checker (DESIGN.md §5). The printer,
-parser, verifier, checker and every backend capability table read this table.
+Each `OpDef` gives the op's name, family (logic | set), operand names (a
+single "*" means n-ary, at least two), attribute schema (key, kind: the kind's
+codec in ir/attrs.py prints, parses, serializes, checks it and writes it into
+generated code), its pretty textual form if it has one, whether its result is
+temporal, whether it reads its operands over time (a dynamic op), its time
+domain, what one set computed over a fresh horizon stands for (hz `tubes =
+false`), its transfer rule for the type checker (ir/rules.py; docs/semantics.md,
+"Type rules"), how NNF negates it (its dual), its algebra for simplify
+(identity and absorbing elements, associativity, commutativity, which n-ary op
+it distributes over), and which logic-level op it lowers.
 
-A transfer rule returns the direction the op's *construction* gives, from
-its operands' directions as it reads them; the checker then joins it with the
-backend's inherent direction for the op.
+The printer, parser, exporter, verifier, codegen, nnf, simplify, lowering,
+typing and every backend's registration read this table; `register_op` adds an
+op at run time (tests do, to show that nothing else needs editing).
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass
-from typing import NamedTuple
+from dataclasses import dataclass, field
+from typing import Any
 
-from .approx import Approx, flip, join
+from . import rules as R
+from .approx import Approx
+from .attrs import FORMS, KINDS, never
+from .rules import Operand, Rule, RuleContext
 
-E, U, O, X = Approx.EXACT, Approx.UNDER, Approx.OVER, Approx.INVALID
+__all__ = ["LOGICS", "OPS", "Negation", "OpDef", "Operand", "RuleContext", "is_final_forcing",
+           "op", "register_op", "unregister_op"]
 
-
-class Operand(NamedTuple):
-    """What a transfer rule knows about one operand."""
-
-    name: str  # "%p", for reasons
-    approx: Approx  # as this op reads it (the tube direction for a dynamic op)
-    temporal: bool
-    final_forcing: bool
+# the logic fragments and the time domain each lowers to
+LOGICS = {"ltl_ct": "continuous", "ltl": "discrete"}
+DOMAINS = ("both", "continuous", "discrete")
 
 
 @dataclass(frozen=True)
-class RuleContext:
-    disturbance: bool = False
+class Negation:
+    """How NNF negates an op that has no dual op: `build(emit, operands, neg, attrs, span)`,
+    where `neg(v)` is the negation of operand v; `negated` lists the operand indices whose
+    negations it reads (None: all)."""
 
-
-Rule = Callable[[tuple[Operand, ...], dict, RuleContext], tuple[Approx, str]]
+    build: Callable[..., Any]
+    negated: tuple[int, ...] | None = None
 
 
 @dataclass(frozen=True)
@@ -45,12 +50,34 @@ class OpDef:
     name: str
     family: str  # "logic" | "set"
     operands: tuple[str, ...]  # ("*",) for n-ary
-    attrs: tuple[tuple[str, str], ...]  # (key, kind); kinds: bounds coeffs float bool str pred
+    attrs: tuple[tuple[str, str], ...]  # (key, kind), kinds in ir/attrs.KINDS
     temporal: bool
     dynamic: bool
     rule: Rule
     fresh_horizon: Callable[[dict], Approx] | None = None
     doc: str = ""
+    syntax: str | None = None  # pretty attribute form in ir/attrs.FORMS; None: generic only
+    domain: str = "both"  # time domain: "both", "continuous" or "discrete"
+    dual: str | None = None  # NNF: not op(a, ..) = dual(not a, ..), attributes by dual_attrs
+    dual_attrs: Callable[[tuple], tuple] | None = None
+    negation: Negation | None = None  # NNF for an op without a dual op (tl.not, implies, ...)
+    identity: str | None = None  # simplify: the nullary op that op(a, identity) drops
+    absorbing: str | None = None  # simplify: the nullary op that op(a, absorbing) becomes
+    assoc: bool = False
+    comm: bool = False
+    distributes: tuple[tuple[str, int], ...] = ()  # (n-ary op, operand): op(a) & op(b) merge
+    lowers: tuple[str, tuple[str, ...] | None] | None = None  # (logic op, operand order)
+    forcing: bool = False  # final-forcing when its operands are static
+    reads_forcing: bool = False  # its rule asks whether its operands are final-forcing
+    timed: bool = field(init=False)  # some attribute kind may mention time t
+
+    def __post_init__(self) -> None:
+        unknown = [k for _, k in self.attrs if k not in KINDS]
+        if unknown or self.syntax not in (None, *FORMS) or self.domain not in DOMAINS:
+            raise ValueError(f"op {self.name}: bad attribute kinds {unknown}, syntax "
+                             f"{self.syntax!r} or domain {self.domain!r}")
+        timed = any(KINDS[k].mentions_time is not never for _, k in self.attrs)
+        object.__setattr__(self, "timed", timed)
 
     @property
     def nary(self) -> bool:
@@ -60,150 +87,111 @@ class OpDef:
         return n >= 2 if self.nary else n == len(self.operands)
 
 
-# ------------------------------------------------------------ transfer rules
+def _op(name, family, operands, rule, attrs=(), **facts) -> OpDef:
+    return OpDef(name, family, tuple(operands), tuple(attrs), facts.pop("temporal", False),
+                 facts.pop("dynamic", False), rule, **facts)
 
 
-def _leaf(ops, attrs, ctx):
-    return E, "a predicate set is exact"
+def _flip_strong(attrs: tuple) -> tuple:
+    return tuple((k, not v) if k == "strong" else (k, v) for k, v in attrs)
 
 
-def _logic(ops, attrs, ctx):
-    return join(*[o.approx for o in ops]), "logic level: the formula's own meaning"
+# ¬(a W b) = ¬b U (¬a & ¬b);  ¬(a -> b) = a & ¬b;  ¬(a <-> b) = (a & ¬b) | (¬a & b)
+def _not_weak_until(e, ops, n, attrs, span):
+    a, b = ops
+    return e("tl.until", (n(b), e("tl.and", (n(a), n(b)), (), span)), (), span)
 
 
-def _logic_not(ops, attrs, ctx):
-    return flip(ops[0].approx), "logic level: negation flips under/over"
+def _not_implies(e, ops, n, attrs, span):
+    return e("tl.and", (ops[0], n(ops[1])), (), span)
 
 
-def _complement(ops, attrs, ctx):
-    (a,) = ops
-    if a.temporal:
-        return X, (f"complement of the temporal set {a.name} is not computable"
-                   " (negation must be pushed to predicates: run nnf)")
-    return flip(a.approx), "complement of a static set: exact, flips under/over"
-
-
-def _intersect(ops, attrs, ctx):
-    temporal = [o.name for o in ops if o.temporal]
-    if len(temporal) >= 2:
-        return join(*[o.approx for o in ops], O), (
-            f"intersection of the temporal sets {', '.join(temporal)} is over"
-            " (∃u(A∧B) ⊆ ∃uA ∩ ∃uB)")
-    return join(*[o.approx for o in ops]), "intersection with at most one temporal input: join"
-
-
-def _union(ops, attrs, ctx):
-    temporal = [o.name for o in ops if o.temporal]
-    if len(temporal) >= 2 and ctx.disturbance:
-        return join(*[o.approx for o in ops], U), (
-            f"union of the temporal sets {', '.join(temporal)} under a disturbance is under"
-            " (a strategy may hedge between branches)")
-    return join(*[o.approx for o in ops]), "union: join of inputs"
-
-
-def _reach(ops, attrs, ctx):
-    target, constraint = ops
-    approx = join(target.approx, constraint.approx)
-    reasons = []
-    # both effects can hold at once (then over joined with under: invalid)
-    if constraint.temporal:
-        approx = join(approx, O)
-        reasons.append(f"the constraint {constraint.name} is temporal: the trace may"
-                       " leave its promise unkept, so the set is over")
-    if target.temporal and ctx.disturbance:
-        approx = join(approx, U)
-        reasons.append(f"the target {target.name} is temporal under a disturbance:"
-                       " the controller cannot hedge between its branches (under)")
-    if not reasons:
-        return approx, f"static constraint: join of target and constraint ({approx})"
-    return approx, "; ".join(reasons)
-
-
-def _invariant(ops, attrs, ctx):
-    (c,) = ops
-    if c.temporal and not c.final_forcing:
-        return join(c.approx, O), (f"the constraint {c.name} is temporal and not final-forcing:"
-                                   " the trace can keep postponing it, so the set is over")
-    why = "final-forcing" if c.temporal else "static"
-    return c.approx, f"the constraint {c.name} is {why}: the set has its direction ({c.approx})"
-
-
-def _pre(ops, attrs, ctx):
-    return ops[0].approx, f"predecessor: the target's direction ({ops[0].approx})"
-
-
-def _fresh_pre(attrs: dict) -> Approx:
-    # A strong next over a fresh horizon cannot be false at the tube's last step: over.
-    return O if attrs.get("strong", True) else U
-
-
-def _more_time(attrs: dict) -> Approx:
-    return O  # a fresh horizon gives F and U more time than the tube leaves them
-
-
-def _longer_g(attrs: dict) -> Approx:
-    return U  # a fresh horizon makes G longer, hence stronger
-
-
-# ------------------------------------------------------------------ the table
-
-
-def _op(name, family, operands, rule, attrs=(), temporal=False, dynamic=False,
-        fresh=None, doc=""):
-    return OpDef(name, family, tuple(operands), tuple(attrs), temporal, dynamic, rule, fresh, doc)
+def _not_iff(e, ops, n, attrs, span):
+    a, b = ops
+    return e("tl.or", (e("tl.and", (a, n(b)), (), span), e("tl.and", (n(a), b), (), span)),
+             (), span)
 
 
 NEXT_ATTRS = (("strong", "bool"),)
+_AC = {"assoc": True, "comm": True}
+_REACH = {"temporal": True, "dynamic": True, "fresh_horizon": R.more_time, "forcing": True}
+_INVARIANT = {"temporal": True, "dynamic": True, "fresh_horizon": R.longer_g, "forcing": True,
+              "reads_forcing": True}
+_TEMPORAL = {"temporal": True}
 
-OPS: dict[str, OpDef] = {op.name: op for op in (
+OPS: dict[str, OpDef] = {o.name: o for o in (
     # logic level: straight from the AST
-    _op("prop", "logic", (), _leaf, (("pred", "pred"),), doc="an affine predicate"),
-    _op("true", "logic", (), _leaf, doc="the state box"),
-    _op("false", "logic", (), _leaf, doc="the empty set"),
-    _op("tl.not", "logic", ("arg",), _logic_not),
-    _op("tl.and", "logic", ("*",), _logic),
-    _op("tl.or", "logic", ("*",), _logic),
-    _op("tl.implies", "logic", ("left", "right"), _logic),
-    _op("tl.iff", "logic", ("left", "right"), _logic),
-    _op("tl.next", "logic", ("arg",), _logic, NEXT_ATTRS, temporal=True,
+    _op("prop", "logic", (), R.leaf, (("pred", "pred"),), syntax="predicate",
+        doc="an affine predicate"),
+    _op("true", "logic", (), R.leaf, dual="false", doc="the state box"),
+    _op("false", "logic", (), R.leaf, dual="true", doc="the empty set"),
+    _op("tl.not", "logic", ("arg",), R.logic_not,
+        negation=Negation(lambda e, ops, n, attrs, span: ops[0], ())),
+    _op("tl.and", "logic", ("*",), R.logic, dual="tl.or", identity="true", absorbing="false",
+        **_AC),
+    _op("tl.or", "logic", ("*",), R.logic, dual="tl.and", identity="false", absorbing="true",
+        **_AC),
+    _op("tl.implies", "logic", ("left", "right"), R.logic, negation=Negation(_not_implies, (1,))),
+    _op("tl.iff", "logic", ("left", "right"), R.logic, negation=Negation(_not_iff)),
+    _op("tl.next", "logic", ("arg",), R.logic, NEXT_ATTRS, syntax="strong", dual="tl.next",
+        dual_attrs=_flip_strong, distributes=(("tl.and", 0), ("tl.or", 0)), **_TEMPORAL,
         doc="strong=true: X; strong=false: the weak next that NNF makes of ¬X"),
-    _op("tl.until", "logic", ("left", "right"), _logic, temporal=True),
-    _op("tl.release", "logic", ("left", "right"), _logic, temporal=True),
-    _op("tl.weak_until", "logic", ("left", "right"), _logic, temporal=True),
-    _op("tl.eventually", "logic", ("arg",), _logic, temporal=True),
-    _op("tl.always", "logic", ("arg",), _logic, temporal=True),
+    _op("tl.until", "logic", ("left", "right"), R.logic, dual="tl.release",
+        distributes=(("tl.or", 1),), **_TEMPORAL),
+    _op("tl.release", "logic", ("left", "right"), R.logic, dual="tl.until", **_TEMPORAL),
+    _op("tl.weak_until", "logic", ("left", "right"), R.logic,
+        negation=Negation(_not_weak_until), **_TEMPORAL),
+    _op("tl.eventually", "logic", ("arg",), R.logic, dual="tl.always",
+        distributes=(("tl.or", 0),), **_TEMPORAL),
+    _op("tl.always", "logic", ("arg",), R.logic, dual="tl.eventually",
+        distributes=(("tl.and", 0),), **_TEMPORAL),
     # set level: the TLT primitives
-    _op("box", "set", (), _leaf, (("bounds", "bounds"),),
+    _op("box", "set", (), R.leaf, (("bounds", "bounds"),), syntax="bounds",
         doc="{state: (lo, hi)}; states not named span the state box"),
-    _op("halfspace", "set", (), _leaf, (("coeffs", "coeffs"), ("bound", "float")),
-        doc="sum(coeffs[v] * v) <= bound over states and t (closed)"),
-    _op("universe", "set", (), _leaf, doc="the state box"),
-    _op("empty", "set", (), _leaf),
-    _op("complement", "set", ("arg",), _complement, doc="inside the state box"),
-    _op("intersect", "set", ("*",), _intersect),
-    _op("union", "set", ("*",), _union),
-    _op("reach", "set", ("target", "constraint"), _reach, temporal=True, dynamic=True,
-        fresh=_more_time, doc="continuous time: reach target while staying in constraint"),
-    _op("rci", "set", ("constraint",), _invariant, temporal=True, dynamic=True,
-        fresh=_longer_g, doc="continuous time: stay in constraint up to the horizon"),
-    _op("pre", "set", ("target",), _pre, NEXT_ATTRS, temporal=True, dynamic=True,
-        fresh=_fresh_pre, doc="discrete time: one-step predecessor (strong or weak)"),
-    _op("until_d", "set", ("target", "constraint"), _reach, temporal=True, dynamic=True,
-        fresh=_more_time, doc="discrete time: stepwise until over the horizon"),
-    _op("always_d", "set", ("constraint",), _invariant, temporal=True, dynamic=True,
-        fresh=_longer_g, doc="discrete time: stepwise always over the horizon"),
+    _op("halfspace", "set", (), R.leaf, (("coeffs", "coeffs"), ("bound", "float")),
+        syntax="halfspace", doc="sum(coeffs[v] * v) <= bound over states and t (closed)"),
+    _op("universe", "set", (), R.leaf, doc="the state box"),
+    _op("empty", "set", (), R.leaf),
+    _op("complement", "set", ("arg",), R.complement, lowers=("tl.not", None),
+        doc="inside the state box"),
+    _op("intersect", "set", ("*",), R.intersect, identity="universe", absorbing="empty",
+        lowers=("tl.and", None), **_AC),
+    _op("union", "set", ("*",), R.union, identity="empty", absorbing="universe",
+        lowers=("tl.or", None), **_AC),
+    _op("reach", "set", ("target", "constraint"), R.reach, domain="continuous",
+        lowers=("tl.until", ("right", "left")), **_REACH,
+        doc="continuous time: reach target while staying in constraint"),
+    _op("rci", "set", ("constraint",), R.invariant, domain="continuous",
+        lowers=("tl.always", None), **_INVARIANT,
+        doc="continuous time: stay in constraint up to the horizon"),
+    _op("pre", "set", ("target",), R.pre, NEXT_ATTRS, syntax="strong", domain="discrete",
+        lowers=("tl.next", None), temporal=True, dynamic=True, fresh_horizon=R.fresh_pre,
+        doc="discrete time: one-step predecessor (strong or weak)"),
+    _op("until_d", "set", ("target", "constraint"), R.reach, domain="discrete",
+        lowers=("tl.until", ("right", "left")), **_REACH,
+        doc="discrete time: stepwise until over the horizon"),
+    _op("always_d", "set", ("constraint",), R.invariant, domain="discrete",
+        lowers=("tl.always", None), **_INVARIANT,
+        doc="discrete time: stepwise always over the horizon"),
 )}
-
-REACH_LIKE = ("reach", "until_d")
-INVARIANT_LIKE = ("rci", "always_d")
 
 
 def op(name: str) -> OpDef:
     return OPS[name]
 
 
+def register_op(opdef: OpDef) -> OpDef:
+    """Add an op to the table (every reader of the table sees it at once)."""
+    if opdef.name in OPS:
+        raise ValueError(f"op {opdef.name} is already in the table")
+    OPS[opdef.name] = opdef
+    return opdef
+
+
+def unregister_op(name: str) -> None:
+    OPS.pop(name)
+
+
 def is_final_forcing(op_name: str, operand_temporal: tuple[bool, ...]) -> bool:
-    """A tube that forces its obligation by the horizon's end (DESIGN.md §5)."""
-    if op_name in REACH_LIKE or op_name in INVARIANT_LIKE:
-        return not any(operand_temporal)
-    return False
+    """A tube that forces its obligation by the horizon's end (docs/semantics.md, "Type rules")."""
+    return OPS[op_name].forcing and not any(operand_temporal)

@@ -7,6 +7,7 @@ Every malformed input is a CompileError at its line and column.
 
 from __future__ import annotations
 
+import json
 from functools import cache
 from importlib import resources
 
@@ -16,20 +17,23 @@ from lark.exceptions import UnexpectedInput
 from ..diagnostics import CompileError, Span
 from .affine import Affine, Chain, Interval
 from .approx import Approx
+from .attrs import FORMS, KINDS
 from .core import Instr, Program, SpecBlock, Value
 from .ops import OPS
-from .types import KINDS, SetType
+from .types import KINDS as SET_KINDS
+from .types import SetType
 
 
 @cache
 def _lark() -> Lark:
     text = resources.files("pyspect_compiler.grammars").joinpath("ir.lark").read_text()
-    return Lark(text, parser="lalr", propagate_positions=True, maybe_placeholders=False)
+    return Lark(text, parser="lalr", propagate_positions=True, maybe_placeholders=False,
+                start=["start", "predicate"])
 
 
 def parse_program(text: str, file: str = "<ir>") -> Program:
     try:
-        tree = _lark().parse(text)
+        tree = _lark().parse(text, start="start")
     except UnexpectedInput as err:
         span = Span(file, err.line, err.column, err.line, err.column + 1, text)
         raise CompileError("malformed IR", span,
@@ -82,26 +86,68 @@ class _Reader:
     # ------------------------------------------------------------ attrs
 
     def attrs(self, op: str, nodes: list[Tree], tree: Tree) -> tuple:
-        kinds = dict(OPS[op].attrs)
-        if op == "box":
-            return (("bounds", tuple((str(n.children[0]), self.number(n.children[1]),
-                                      self.number(n.children[2])) for n in nodes)),)
-        if not kinds:
+        """The attribute tuple in the op's schema order, from its pretty or generic form."""
+        opdef = OPS[op]
+        schema = dict(opdef.attrs)
+        if nodes and nodes[0].data == "generic_attrs":
+            values = self.generic(op, schema, nodes[0])
+        elif not schema:
             if nodes:
                 raise CompileError(f"{op} takes no attributes", self.span(nodes[0]))
             return ()
-        if not nodes:
-            raise CompileError(f"{op} needs its attributes ({', '.join(kinds)})", self.span(tree))
-        (node,) = nodes
-        if "strong" in kinds and node.data == "flag_attr" and node.children[0] == "strong":
-            return (("strong", node.children[1] == "true"),)
-        pred = self.predicate(node) if node.data in ("interval", "chain") else None
-        if op == "prop" and pred is not None:
-            return (("pred", pred),)
-        if op == "halfspace" and isinstance(pred, Chain) and _is_halfspace(pred):
-            return (("coeffs", pred.terms[0].coeffs), ("bound", pred.terms[1].const))
-        raise CompileError(f"bad attributes for {op}", self.span(node),
-                           hint=f"{op} takes {', '.join(kinds)}")
+        elif opdef.syntax is None:
+            raise CompileError(f"{op} has no pretty attribute form", self.span(nodes[0] if nodes
+                                                                              else tree),
+                               hint="write {" + ", ".join(f"{k} = ..." for k in schema) + "}")
+        else:
+            try:
+                values = FORMS[opdef.syntax].read(nodes, self)
+            except ValueError:
+                where = nodes[0] if nodes else tree
+                raise CompileError(f"bad attributes for {op}" if nodes else
+                                   f"{op} needs its attributes ({', '.join(schema)})",
+                                   self.span(where), hint=f"{op} takes {', '.join(schema)}"
+                                   ) from None
+        missing = [k for k in schema if k not in values]
+        if missing:
+            raise CompileError(f"{op} needs its attributes ({', '.join(missing)})",
+                               self.span(tree), hint=f"{op} takes {', '.join(schema)}")
+        return tuple((k, values[k]) for k in schema)
+
+    def generic(self, op: str, schema: dict[str, str], node: Tree) -> dict:
+        values: dict = {}
+        for item in node.children:
+            key, literal = item.children
+            if str(key) not in schema:
+                raise CompileError(f"{op} has no attribute `{key}`", self.span(key),
+                                   hint=f"{op} takes " + (", ".join(schema) or "no attributes"))
+            kind = KINDS[schema[str(key)]]
+            try:
+                values[str(key)] = kind.decode(self.literal(literal), self.predicate_text)
+            except ValueError as err:
+                raise CompileError(f"attribute `{key}` of {op} needs {err}", self.span(literal),
+                                   hint=f"a {kind.name} value") from None
+        return values
+
+    def literal(self, node: Tree | Token) -> object:
+        if isinstance(node, Token):
+            return node
+        if node.data == "number":
+            return self.number(node)
+        if node.data == "flag":
+            return node.children[0] == "true"
+        if node.data == "string":
+            return json.loads(node.children[0])
+        if node.data == "list":
+            return [self.literal(c) for c in node.children if c is not None]
+        return {str(e.children[0]): self.literal(e.children[1]) for e in node.children
+                if e is not None}
+
+    def predicate_text(self, text: str) -> Interval | Chain:
+        try:
+            return self.predicate(_lark().parse(text, start="predicate"))
+        except UnexpectedInput:
+            raise ValueError(f"a predicate, not {text!r}") from None
 
     def predicate(self, node: Tree) -> Interval | Chain:
         if node.data == "interval":
@@ -139,7 +185,7 @@ class _Reader:
             key = str(f.children[0])
             if len(f.children) == 2 and key == "tube":
                 tube = self.approx(f.children[1])
-            elif key in KINDS and kind is None:
+            elif key in SET_KINDS and kind is None:
                 kind = key
             elif key == "varying":
                 varying = True
@@ -157,8 +203,3 @@ class _Reader:
         except ValueError:
             raise CompileError(f"unknown approximation `{token}`", self.span(token),
                                hint="exact, under, over or invalid") from None
-
-
-def _is_halfspace(pred: Chain) -> bool:
-    lhs, rhs = pred.terms
-    return pred.ops == ("<=",) and lhs.const == 0 and not rhs.coeffs

@@ -19,12 +19,16 @@ introduced, and may use values of earlier blocks (`%p` above: after CSE a
 later spec reads what an earlier one computed). Block order is spec order;
 within a block, instructions are in program order. One instruction a line:
 `%name = op operands attributes : type`, operands comma-separated in the op
-table's order (reach: target, constraint). Attributes by kind:
+table's order (reach: target, constraint). Attributes in the op's pretty form
+(ir/attrs.FORMS, named by the op table's `syntax`):
 
     box        x=[-50, 50] v=[-1, 1]      (states not named span the state box)
     halfspace  x - 16*t <= 40             (sum(coeffs[v] * v) <= bound)
     prop       0 <= x - 16*t <= 40        (an affine predicate, before lowering)
     pre        strong=true | strong=false (tl.next likewise)
+
+or, for any op, in the generic form, each value in its kind's codec
+(ir/attrs.KINDS): `%v = opname %a, %b {key = value, ...} : type`.
 
 Numbers print as integers when integral, otherwise as the shortest repr that
 reads back to the same float. `//` starts a comment.
@@ -32,8 +36,9 @@ reads back to the same float. `//` starts a comment.
 
 from __future__ import annotations
 
-from .affine import Affine, Chain, format_number, format_predicate
+from .attrs import FORMS, KINDS
 from .core import Instr, Program, SpecBlock
+from .ops import OPS
 
 
 def format_program(program: Program) -> str:
@@ -59,15 +64,15 @@ def format_instr(instr: Instr, width: int = 0) -> str:
 
 
 def format_attrs(instr: Instr) -> str:
-    a = instr.attr_dict
-    if instr.op == "box":
-        return " ".join(f"{s}=[{format_number(lo)}, {format_number(hi)}]"
-                        for s, lo, hi in a["bounds"])
-    if instr.op == "halfspace":
-        lhs = Affine(a["coeffs"], 0.0)
-        return format_predicate(Chain((lhs, Affine((), a["bound"])), ("<=",)))
-    if instr.op == "prop":
-        return format_predicate(a["pred"])
-    if "strong" in a:
-        return f"strong={'true' if a['strong'] else 'false'}"
-    return ""
+    if not instr.attrs:
+        return ""
+    opdef = OPS.get(instr.op)
+    if opdef is not None and opdef.syntax is not None:
+        return FORMS[opdef.syntax].format(instr.attr_dict)
+    return format_generic_attrs(instr.attrs, dict(opdef.attrs) if opdef else {})
+
+
+def format_generic_attrs(attrs: tuple, kinds: dict[str, str]) -> str:
+    """`{key = value, ...}`, each value in its kind's codec."""
+    return "{" + ", ".join(f"{k} = {KINDS[kinds[k]].text(v) if k in kinds else repr(v)}"
+                           for k, v in attrs) + "}"

@@ -1,4 +1,4 @@
-"""Type inference for one instruction under a typing context (DESIGN.md §5).
+"""Type inference for one instruction under a typing context (docs/semantics.md, "Type rules").
 
 The same function types instructions as passes build them (under the IDEAL
 context: every op exact, no disturbance, tubes) and re-types a program for a
@@ -11,7 +11,8 @@ from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 
 from .approx import Approx, join
-from .ops import INVARIANT_LIKE, OPS, Operand, RuleContext, is_final_forcing
+from .attrs import KINDS
+from .ops import OPS, Operand, RuleContext, is_final_forcing
 from .types import STATIC, TEMPORAL, SetType
 
 
@@ -36,16 +37,11 @@ class TypingContext:
 IDEAL = TypingContext()
 
 
-_TIMED_ATTRS = ("halfspace", "prop")  # the ops whose attributes may mention `t`
-
-
 def attrs_mention_time(op_name: str, attrs: dict) -> bool:
-    if op_name == "halfspace":
-        return any(v == "t" for v, _ in attrs["coeffs"])
-    if op_name == "prop":
-        from .affine import predicate_names
-        return "t" in predicate_names(attrs["pred"])
-    return False
+    """Whether the op's attributes depend on time t (each kind's codec knows)."""
+    opdef = OPS[op_name]
+    return opdef.timed and any(KINDS[kind].mentions_time(attrs[key])
+                               for key, kind in opdef.attrs if key in attrs)
 
 
 def structural_type(opdef, attrs: tuple, operands: tuple) -> SetType:
@@ -55,7 +51,7 @@ def structural_type(opdef, attrs: tuple, operands: tuple) -> SetType:
         ty = v.type
         temporal = temporal or ty.kind == TEMPORAL
         varying = varying or ty.varying
-    if not varying and attrs and opdef.name in _TIMED_ATTRS:
+    if not varying and attrs and opdef.timed:
         varying = attrs_mention_time(opdef.name, dict(attrs))
     return _TYPES[temporal, varying]
 
@@ -80,7 +76,7 @@ def infer(ctx: TypingContext, op_name: str, attrs: dict, operands: tuple,
         temporal = temporal or ty.kind == TEMPORAL
         varying = varying or ty.varying
         tubes = tubes or ty.tube is not None
-    if not varying and op_name in _TIMED_ATTRS:
+    if not varying and opdef.timed:
         varying = attrs_mention_time(op_name, attrs)
     kind = TEMPORAL if temporal else STATIC
     direction = ctx.directions.get(op_name, _EXACT)
@@ -88,7 +84,7 @@ def infer(ctx: TypingContext, op_name: str, attrs: dict, operands: tuple,
         return (_set_type(Approx.INVALID, kind, varying),
                 f"the {ctx.backend} backend does not implement {op_name}: {direction.reason}")
     rctx = _RULE_CONTEXTS[ctx.disturbance]
-    forcing = op_name in INVARIANT_LIKE  # only rci/always_d ask whether operands force
+    forcing = opdef.reads_forcing  # only rci/always_d ask whether operands force
     dynamic = opdef.dynamic
     core, why = opdef.rule(_read(operands, dynamic, forcing, defn), attrs, rctx)
     approx = core if direction is _EXACT else join(direction, core)
@@ -149,7 +145,7 @@ def _final_forcing(instr) -> bool:
 
 
 def final_forcing(instr) -> bool:
-    """Public: whether the instruction's tube is final-forcing (DESIGN.md §5)."""
+    """Public: whether the instruction's tube is final-forcing (docs/semantics.md, "Type rules")."""
     return _final_forcing(instr)
 
 

@@ -14,19 +14,12 @@ when it follows a pass, a user error when it follows hand-written IR).
 from __future__ import annotations
 
 from ..diagnostics import CompileError
+from .attrs import KINDS
 from .core import Instr, Program
-from .ops import OPS
+from .ops import LOGICS, OPS
 from .printer import format_instr
 from .types import STATIC, TEMPORAL
 from .typing import attrs_mention_time
-
-ATTR_CHECKS = {
-    "bounds": lambda v: isinstance(v, tuple) and all(len(b) == 3 and b[1] <= b[2] for b in v),
-    "coeffs": lambda v: isinstance(v, tuple) and all(len(c) == 2 for c in v),
-    "float": lambda v: isinstance(v, float),
-    "bool": lambda v: isinstance(v, bool),
-    "pred": lambda v: hasattr(v, "terms") or hasattr(v, "expr"),
-}
 
 
 def verify(program: Program, after: str = "") -> None:
@@ -38,7 +31,7 @@ def verify(program: Program, after: str = "") -> None:
         if block.name in specs:
             _fail(f"spec @{block.name} is defined twice{where}")
         specs.add(block.name)
-        if block.logic not in ("ltl", "ltl_ct"):
+        if block.logic not in LOGICS:
             _fail(f"spec @{block.name} has unknown logic {block.logic!r}{where}")
         for instr in block.instrs:
             _check_instr(instr, defined, where)
@@ -64,7 +57,7 @@ def _check_instr(instr: Instr, defined: set, where: str) -> None:
     if keys != tuple(k for k, _ in opdef.attrs):
         _fail(f"{instr.op} has attributes {keys}, its schema is {opdef.attrs}{where}", instr)
     for (key, kind), (_, value) in zip(opdef.attrs, instr.attrs, strict=True):
-        if not ATTR_CHECKS[kind](value):
+        if not KINDS[kind].check(value):
             _fail(f"{instr.op} attribute {key} is not a valid {kind}: {value!r}{where}", instr)
     _check_type(instr, opdef, where)
 

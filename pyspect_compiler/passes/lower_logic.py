@@ -1,11 +1,13 @@
-"""Logic-fragment lowering: the TLT primitives Q_L of each logic (DESIGN.md §4).
+"""Logic-fragment lowering: the TLT primitives Q_L of each logic (docs/semantics.md).
 
     ltl_ct (continuous time): a U b -> reach(b, a), G a -> rci(a)
     ltl    (discrete time):   X a -> pre(a), weak X a -> pre(a, strong=false),
                               a U b -> until_d(b, a), G a -> always_d(a)
     both:                     & -> intersect, | -> union, ! -> complement
 
-Each pass lowers the specs of its own logic and leaves other specs alone.
+The table comes from the op table: each set op says which logic op it lowers
+(`lowers`) and in which time domain it lives (`domain`). Each pass lowers the
+specs of its own logic and leaves other specs alone.
 An op the fragment has no primitive for (X in ltl_ct) stays at logic level;
 the type checker then rejects the spec, naming it.
 """
@@ -14,28 +16,38 @@ from __future__ import annotations
 
 from ..ir.builder import Builder
 from ..ir.core import Instr, Program, Value
+from ..ir.ops import LOGICS, OPS
 from .base import Rewrite, copy, fused, rebuild, register
 
-CONNECTIVES = {"tl.and": "intersect", "tl.or": "union", "tl.not": "complement"}
-UNTIL = {"ltl_ct": "reach", "ltl": "until_d"}
-ALWAYS = {"ltl_ct": "rci", "ltl": "always_d"}
+
+def primitives(logic: str) -> dict[str, tuple[str, tuple[int, ...] | None]]:
+    """logic op -> (set op, operand order) for the set ops of the logic's time domain
+    (the op table's `lowers` and `domain`)."""
+    domain = LOGICS[logic]
+    table = {}
+    for name, opdef in OPS.items():
+        if opdef.lowers is None or opdef.domain not in ("both", domain):
+            continue
+        logic_op, order = opdef.lowers
+        names = OPS[logic_op].operands
+        table[logic_op] = (name, None if order is None else tuple(names.index(o) for o in order))
+    return table
 
 
 def _lowering(logic: str):
+    table = primitives(logic)
+
     def rewrite(b: Builder, instr: Instr, operands: tuple[Value, ...]) -> Value:
         op, span = instr.op, instr.span
-        if op in CONNECTIVES:
-            return b.emit(CONNECTIVES[op], operands, (), span)
-        if op == "tl.until":
-            constraint, target = operands
-            return b.emit(UNTIL[logic], (target, constraint), (), span)
-        if op == "tl.eventually":
-            return b.emit(UNTIL[logic], (operands[0], b.emit("true", span=span)), (), span)
-        if op == "tl.always":
-            return b.emit(ALWAYS[logic], operands, (), span)
-        if op == "tl.next" and logic == "ltl":
-            return b.emit("pre", operands, instr.attrs, span)
-        return copy(b, instr, operands)
+        if op == "tl.eventually":  # F a = true U a
+            op, operands = "tl.until", (b.emit("true", span=span), operands[0])
+        found = table.get(op)
+        if found is None:
+            return copy(b, instr, operands)
+        set_op, order = found
+        if order is not None:
+            operands = tuple(operands[k] for k in order)
+        return b.emit(set_op, operands, instr.attrs, span)
     return rewrite
 
 

@@ -1,6 +1,7 @@
-"""NNF: negation only on predicates (DESIGN.md §4).
+"""NNF: negation only on predicates (docs/semantics.md, "Semantics").
 
-Uses the dualities ¬F a = G ¬a, ¬G a = F ¬a, ¬(a U b) = ¬a R ¬b,
+Each op's negation is in the op table (ir/ops.py: `dual`, `negation`): the
+dualities ¬F a = G ¬a, ¬G a = F ¬a, ¬(a U b) = ¬a R ¬b,
 ¬(a R b) = ¬a U ¬b, ¬(a W b) = ¬b U (¬a & ¬b), ¬(a -> b) = a & ¬b,
 ¬(a <-> b) = (a & ¬b) | (¬a & b), ¬X a = weak next of ¬a (and back),
 ¬true = false. The negation of each value is built once (memo), iteratively.
@@ -12,13 +13,11 @@ from collections.abc import Callable
 
 from ..ir.builder import Builder
 from ..ir.core import Instr, Program, Value
+from ..ir.ops import OPS
 from .base import copy, rebuild, register
 
 Emit = Callable[..., Value]  # emit(op, operands, attrs=(), span=...) -> Value
 
-DUAL = {"tl.and": "tl.or", "tl.or": "tl.and", "tl.eventually": "tl.always",
-        "tl.always": "tl.eventually", "tl.until": "tl.release", "tl.release": "tl.until",
-        "true": "false", "false": "true"}
 
 
 class Negator:
@@ -45,33 +44,24 @@ class Negator:
         return self.memo[value]
 
     def _negation(self, i: Instr) -> Value:
-        n, e, ops, span = self.memo, self.emit, i.operands, i.span
-        if i.op == "tl.not":
-            return ops[0]
-        if i.op in ("tl.and", "tl.or", "tl.eventually", "tl.always", "tl.until", "tl.release"):
-            return e(DUAL[i.op], tuple(n[v] for v in ops), (), span)
-        if i.op in ("true", "false"):
-            return e(DUAL[i.op], (), (), span)
-        if i.op == "tl.next":
-            return e("tl.next", (n[ops[0]],), (("strong", not i.attr("strong")),), span)
-        if i.op == "tl.weak_until":
-            a, b = ops
-            return e("tl.until", (n[b], e("tl.and", (n[a], n[b]), (), span)), (), span)
-        if i.op == "tl.implies":
-            return e("tl.and", (ops[0], n[ops[1]]), (), span)
-        if i.op == "tl.iff":
-            a, b = ops
-            left = e("tl.and", (a, n[b]), (), span)
-            return e("tl.or", (left, e("tl.and", (n[a], b), (), span)), (), span)
+        opdef, e, span = OPS[i.op], self.emit, i.span
+        if opdef.dual is not None:
+            attrs = i.attrs if opdef.dual_attrs is None else opdef.dual_attrs(i.attrs)
+            return e(opdef.dual, tuple(self.memo[v] for v in i.operands), attrs, span)
+        if opdef.negation is not None:
+            return opdef.negation.build(e, i.operands, self.memo.__getitem__, i.attrs, span)
         return e("tl.not", (i.result,), (), span)  # a predicate (or a set): negation stays
 
 
 def _negated_operands(instr: Instr) -> tuple[Value, ...]:
-    if instr.op in ("tl.not", "true", "false", "prop") or not instr.op.startswith("tl."):
+    """The operands whose negations the op's negation reads (the op table says)."""
+    opdef = OPS[instr.op]
+    if opdef.dual is not None:
+        return instr.operands
+    if opdef.negation is None:
         return ()
-    if instr.op == "tl.implies":
-        return (instr.operands[1],)
-    return instr.operands
+    which = opdef.negation.negated
+    return instr.operands if which is None else tuple(instr.operands[k] for k in which)
 
 
 @register("nnf")

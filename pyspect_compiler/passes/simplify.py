@@ -1,6 +1,7 @@
-"""Simplifications that never lose precision (DESIGN.md §4).
+"""Simplifications that never lose precision (docs/semantics.md, "Semantics").
 
-`&` and `|` (and intersect/union) are n-ary, associative and commutative:
+`&` and `|` (and intersect/union) are n-ary, associative and commutative (the op
+table's `assoc`, `comm`, `identity`, `absorbing` and `distributes` facts):
 nested ones are flattened, duplicates dropped (a & a = a; structurally equal
 subformulas are one value here, the builder hash-conses), `true`/`false`
 absorbed. Then the LTL equivalences merge operands:
@@ -25,11 +26,15 @@ from dataclasses import dataclass
 
 from ..ir.builder import Builder
 from ..ir.core import Instr, Program, Value
+from ..ir.ops import OPS
 from .base import copy, rebuild, register
 
-NARY = ("tl.and", "tl.or", "intersect", "union")
-TOP = {"tl.and": "true", "tl.or": "false", "intersect": "universe", "union": "empty"}
-BOTTOM = {"tl.and": "false", "tl.or": "true", "intersect": "empty", "union": "universe"}
+
+def flattened_ops() -> set[str]:
+    """The n-ary ops simplify flattens: associative, commutative, with an identity and an
+    absorbing element (the op table says which)."""
+    return {name for name, o in OPS.items()
+            if o.nary and o.assoc and o.comm and o.identity and o.absorbing}
 
 
 @dataclass(frozen=True)
@@ -50,8 +55,10 @@ def simplify(program: Program) -> Program:
     for block in program.blocks:
         uses[block.root.name] = uses.get(block.root.name, 0) + 1
 
+    nary = flattened_ops()
+
     def rewrite(b: Builder, instr: Instr, operands: tuple) -> Value | Nest:
-        if instr.op in NARY:
+        if instr.op in nary:
             name = instr.result.name
             if uses.get(name, 0) == 1 and parent_op.get(name) == instr.op:
                 return Nest(operands)
@@ -90,7 +97,8 @@ def make_nary(b: Builder, op: str, operands: list[Value], span, splice: bool = F
                 flat.extend(inner.operands)
             else:
                 flat.append(v)
-    bottom, top = BOTTOM[op], TOP[op]
+    opdef = OPS[op]
+    bottom, top = opdef.absorbing, opdef.identity
     seen: dict[str, Value] = {}  # first occurrence of each value, by name (hashes in C)
     for v in flat:
         kind = defn(v).op
@@ -99,8 +107,7 @@ def make_nary(b: Builder, op: str, operands: list[Value], span, splice: bool = F
         if kind != top and v.name not in seen:
             seen[v.name] = v
     items = list(seen.values())
-    if op.startswith("tl."):
-        items = _merge(b, op, items, span)
+    items = _merge(b, op, items, span)
     if not items:
         return b.emit(top, span=span)
     return b.emit_nary(op, items, span)
@@ -127,21 +134,19 @@ def _merge(b: Builder, op: str, items: list[Value], span) -> list[Value]:
 
 
 def _merge_key(instr: Instr, op: str) -> tuple | None:
-    if instr.op == "tl.next":
-        return ("tl.next", instr.attr("strong"))
-    if op == "tl.and" and instr.op == "tl.always":
-        return ("tl.always",)
-    if op == "tl.or" and instr.op == "tl.eventually":
-        return ("tl.eventually",)
-    if op == "tl.or" and instr.op == "tl.until":
-        return ("tl.until", instr.operands[0])
+    """Operands of `op` merge when their op distributes over `op` at the same operand
+    position (the op table's `distributes`) and agree on everything else."""
+    for over, k in OPS[instr.op].distributes:
+        if over == op:
+            others = instr.operands[:k] + instr.operands[k + 1:]
+            return (instr.op, k, instr.attrs, others)
     return None
 
 
 def _merged(b: Builder, op: str, key: tuple, group: list[Value], span) -> Value:
     defs = [b.defn(v) for v in group]
-    if key[0] == "tl.until":
-        rights = make_nary(b, op, [d.operands[1] for d in defs], span, splice=True)
-        return b.emit("tl.until", (key[1], rights), (), defs[0].span)
-    inner = make_nary(b, op, [d.operands[0] for d in defs], span, splice=True)
-    return b.emit(defs[0].op, (inner,), defs[0].attrs, defs[0].span)
+    k = key[1]
+    inner = make_nary(b, op, [d.operands[k] for d in defs], span, splice=True)
+    first = defs[0]
+    operands = first.operands[:k] + (inner,) + first.operands[k + 1:]
+    return b.emit(first.op, operands, first.attrs, first.span)
