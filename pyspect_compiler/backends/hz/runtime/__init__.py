@@ -7,10 +7,12 @@
 """
 
 from .context import HZContext, Tube
+from .policy import HZController, controller
 from .result import HZResult, realize
 from .sets import box, complement, empty, halfspace, intersect, union, universe
 from .temporal import always_d, pre, until_d
 from .zonotope import HybridZonotope
 
-__all__ = ["HZContext", "HZResult", "HybridZonotope", "Tube", "always_d", "box", "complement",
-           "empty", "halfspace", "intersect", "pre", "realize", "union", "universe", "until_d"]
+__all__ = ["HZContext", "HZController", "HZResult", "HybridZonotope", "Tube", "always_d", "box",
+           "complement", "controller", "empty", "halfspace", "intersect", "pre", "realize", "union",
+           "universe", "until_d"]

@@ -38,7 +38,8 @@ class Tube:
 
     def __init__(self, sets: list[HybridZonotope] | None = None, *,
                  build: Callable[[], list[HybridZonotope]] | None = None,
-                 length: int | None = None, origin: UntilOrigin | None = None) -> None:
+                 length: int | None = None, origin: UntilOrigin | None = None,
+                 lands_in: Value | None = None) -> None:
         if (sets is None) == (build is None):
             raise ValueError("a Tube needs either its sets or a build function")
         if sets is None and length is None:
@@ -47,6 +48,7 @@ class Tube:
         self._build = build
         self._length = len(sets) if sets is not None else int(length)
         self.origin = origin
+        self.lands_in = lands_in    # pre (X T): the value whose next set a step enters (T)
 
     @property
     def sets(self) -> list[HybridZonotope]:

@@ -31,14 +31,22 @@ def _factor_system(Z: HybridZonotope) -> tuple[sp.csr_array, np.ndarray, sp.csr_
 
 def _solve(Z: HybridZonotope, A: sp.csr_array, b: np.ndarray, cost: np.ndarray):
     """Minimize cost·x over the factors subject to A x = b; returns the scipy result."""
-    n_var = Z.ngc + Z.ngb
     lo = np.concatenate([-np.ones(Z.ngc), np.zeros(Z.ngb)])
-    hi = np.ones(n_var)
+    hi = np.ones(Z.ngc + Z.ngb)
     if Z.ngb == 0:
         if A.shape[0] == 0:
             A, b = None, None
         return linprog(cost, A_eq=A, b_eq=b, bounds=np.column_stack([lo, hi]), method="highs")
     integrality = np.concatenate([np.zeros(Z.ngc), np.ones(Z.ngb)])
+    return solve_equality(cost, A, b, lo, hi, integrality)
+
+
+def solve_equality(cost: np.ndarray, A: sp.csr_array, b: np.ndarray, lo: np.ndarray,
+                   hi: np.ndarray, integrality: np.ndarray):
+    """min cost·x subject to A x = b, lo <= x <= hi, x_j integer where integrality_j = 1.
+
+    Always through `milp`, LPs too: for the small repeated problems of a policy its
+    overhead per call is about 2/3 of `linprog`'s (same HiGHS underneath)."""
     cons = [LinearConstraint(A, b, b)] if A.shape[0] else []
     # HiGHS (scipy 1.17) misreports some feasible problems of these sets infeasible,
     # with presolve on (tests/backends/hz/test_temporal.py::test_until_against_lp) and off
@@ -49,19 +57,19 @@ def _solve(Z: HybridZonotope, A: sp.csr_array, b: np.ndarray, cost: np.ndarray):
                options={"presolve": False})
     if res.status == _INFEASIBLE:
         retry = milp(cost, constraints=cons, integrality=integrality, bounds=Bounds(lo, hi))
-        if retry.status == _FEASIBLE and _certifies(retry.x, A, b, Z.ngc):
+        if retry.status == _FEASIBLE and _certifies(retry.x, A, b, integrality, lo, hi):
             return retry
     return res
 
 
-def _certifies(x: np.ndarray, A: sp.csr_array, b: np.ndarray, ngc: int, tol: float = 1e-6
-               ) -> bool:
+def _certifies(x: np.ndarray, A: sp.csr_array, b: np.ndarray, integrality: np.ndarray,
+               lo: np.ndarray, hi: np.ndarray, tol: float = 1e-6) -> bool:
     """x satisfies A x = b, its bounds and integrality (up to a solver's tolerance)."""
-    w = x[ngc:]
+    w = x[integrality > 0]
     scale = 1.0 + (float(np.max(np.abs(b))) if len(b) else 0.0)
     residual = float(np.max(np.abs(A @ x - b))) if A.shape[0] else 0.0
     return bool(residual <= tol * scale and np.all(np.abs(w - np.round(w)) <= tol)
-                and np.all(np.abs(x) <= 1.0 + tol) and np.all(w >= -tol))
+                and np.all(x >= lo - tol) and np.all(x <= hi + tol))
 
 
 def is_empty(Z: HybridZonotope) -> bool:

@@ -17,6 +17,7 @@ class HZResult:
 
     def __init__(self, ctx: HZContext, value: Value) -> None:
         self.ctx = ctx
+        self.value = value          # as built: what a policy steers with (runtime/policy.py)
         self._raw = value.sets if isinstance(value, Tube) else [value]
         self._reduced: dict[int, HybridZonotope] = {}
         self.is_tube = isinstance(value, Tube)

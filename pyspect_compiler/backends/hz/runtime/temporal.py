@@ -78,9 +78,9 @@ def pre_step(ctx: HZContext, T: HybridZonotope, C: HybridZonotope) -> HybridZono
         Vec.stack([T.b, C.b, Vec.of(T.c + rhs)]))
 
 
-def _finish(ctx: HZContext, sets: list[HybridZonotope]) -> Value:
+def _finish(ctx: HZContext, sets: list[HybridZonotope], lands_in: Value | None = None) -> Value:
     """A tube, or (tubes = false) only the set at k = 0 of this fresh horizon."""
-    return Tube(sets) if ctx.tubes else sets[0]
+    return Tube(sets, lands_in=lands_in) if ctx.tubes else sets[0]
 
 
 def pre(ctx: HZContext, target: Value, strong: bool) -> Value:
@@ -92,7 +92,7 @@ def pre(ctx: HZContext, target: Value, strong: bool) -> Value:
     for k in range(N):
         sets[k] = static if static is not None else pre_step(ctx, at_step(target, k + 1),
                                                               ctx.state_box)
-    return _finish(ctx, sets)
+    return _finish(ctx, sets, lands_in=target)
 
 
 def always_d(ctx: HZContext, constraint: Value) -> Value:

@@ -1,0 +1,195 @@
+"""The hz side of synthesis: a realized program's tubes as a NodeController
+(backends/policy.py), so the shared mode machine can drive the system with them.
+
+At step k (time t = k dt) a temporal node's set is S_k, the k-th set of its tube.
+Since S_k = Pre(S_{k+1}; C_k) (always_d, until_d, pre: temporal.py), every z in
+S_k has an input u in the input box with A z + B u + c in S_{k+1}; `steer`
+finds the one of least ‖u‖₁ by one LP/MILP per state over (u, the factors of
+S_{k+1}). An infeasible steer from a state inside S_k would contradict that
+construction, so it is reported as a soundness bug, not silently patched.
+
+Sets are the tubes as built (exact), not the reduced sets a result reports: with
+`reduction = "under"` the reported set is a subset, and steering between
+reduced sets would not be backed by a Pre chain.
+
+A `pre` (X T) node's next state must land in T's set, not in its own: its tube
+records T (`Tube.lands_in`).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+
+import numpy as np
+
+from ...policy import Admissible
+from .context import HZContext, Tube, Value, at_step
+from .pinned import PinnedImage, distance, membership
+from .result import HZResult
+
+
+class SteeringError(ValueError):
+    """No input keeps a state in a node's tube: the state is outside the node's set."""
+
+
+class HZController:
+    """A NodeController over the tubes of an hz realization (see the module docstring)."""
+
+    dist_names: tuple[str, ...] = ()
+    d_lo = d_hi = np.zeros(0)
+
+    def __init__(self, ctx: HZContext, nodes: Mapping[str, Value | HZResult]) -> None:
+        self.ctx = ctx
+        self._nodes = {name: _raw_value(v) for name, v in nodes.items()}
+        system = ctx.system
+        self.state_names = tuple(system.state_names)
+        self.input_names = tuple(system.input_names)
+        self.u_lo = np.asarray(system.u_lo, dtype=float)
+        self.u_hi = np.asarray(system.u_hi, dtype=float)
+        self.control_period = float(system.dt)
+        self.times = np.arange(ctx.steps + 1) * self.control_period
+        self._steering: dict[int, tuple] = {}   # id(S_{k+1}) -> (S_{k+1}, its problem)
+
+    # -- time and sets ---------------------------------------------------------------
+    def step_of(self, t: float) -> int:
+        """k with t in [k dt, (k + 1) dt), clipped to 0..N."""
+        k = int(np.floor(float(t) / self.control_period + 1e-9))
+        return min(max(k, 0), self.ctx.steps)
+
+    def _value(self, node: str) -> Value:
+        try:
+            return self._nodes[node]
+        except KeyError:
+            raise KeyError(f"node {node!r} was not kept by the realization; kept: "
+                           f"{', '.join(sorted(self._nodes))}") from None
+
+    def set_at(self, node: str, t: float):
+        """The hybrid zonotope of `node` at the step of time t."""
+        return at_step(self._value(node), self.step_of(t))
+
+    def _next_set(self, node: str, k: int):
+        """S_{k+1} of the tube the next state must enter (T's for a pre node)."""
+        value = self._value(node)
+        if not isinstance(value, Tube):
+            raise ValueError(f"node {node} is a static set, not a tube: there is nothing to "
+                             "steer (realize with tubes = true to keep temporal tubes)")
+        target = value.lands_in if value.lands_in is not None else value
+        return at_step(target, k + 1)
+
+    # -- queries -----------------------------------------------------------------------
+    def inside(self, node: str, t: float, z: np.ndarray) -> np.ndarray:
+        z = _states(z, len(self.state_names))
+        in_box = self._in_state_box(z)          # every set lies in the state box
+        out = np.zeros(len(z), dtype=bool)
+        if in_box.any():
+            out[in_box] = membership(self.set_at(node, t), z[in_box])
+        return out
+
+    def value(self, node: str, t: float, z: np.ndarray) -> np.ndarray:
+        """The 1-norm distance from z to the node's set: 0 inside, positive outside."""
+        d = distance(self.set_at(node, t), _states(z, len(self.state_names)))
+        return np.where(d <= 1e-9, 0.0, d)
+
+    def steer(self, node: str, t: float, z: np.ndarray,
+              active: np.ndarray | None = None) -> np.ndarray:
+        """min ‖u‖₁ over u in the input box with A z + B u + c in S_{k+1}, per active state.
+
+        After the horizon (k = N) nothing is left to keep: u = 0 (clipped to the box)."""
+        z = _states(z, len(self.state_names))
+        rows = np.ones(len(z), bool) if active is None else np.asarray(active, bool)
+        u = np.tile(np.clip(0.0, self.u_lo, self.u_hi), (len(z), 1))
+        k = self.step_of(t)
+        if k >= self.ctx.steps or not rows.any():
+            return u
+        m = len(self.input_names)
+        y, ok = self._steering_problem(node, k).solve(self._drift(z[rows]), np.ones(2 * m))
+        if not ok.all():
+            self._explain_infeasible(node, t, z[rows][~ok])
+        u[rows] = np.clip(y[:, :m] - y[:, m:], self.u_lo, self.u_hi)
+        return u
+
+    def admissible(self, node: str, t: float, z: np.ndarray) -> Admissible:
+        """The bounding box of {u in U : A z + B u + c in S_{k+1}}: 2 m LPs (MILPs).
+
+        Without binaries in S_{k+1} the set is a polytope and each bound is attained;
+        with binaries it is a union of polytopes and the bounds are those of its hull."""
+        z = _states(z, len(self.state_names))[:1]
+        m = len(self.input_names)
+        if not self.inside(node, t, z)[0]:
+            nan = np.full(m, np.nan)
+            return Admissible(self.input_names, nan, nan.copy(), inside=False)
+        k = self.step_of(t)
+        if k >= self.ctx.steps:
+            return Admissible(self.input_names, self.u_lo.copy(), self.u_hi.copy())
+        problem = self._steering_problem(node, k)
+        eye = np.eye(m)
+        costs = np.vstack([np.hstack([eye, -eye]), -np.hstack([eye, -eye])])  # min u_i, max u_i
+        y, ok = problem.solve(np.repeat(self._drift(z), 2 * m, axis=0), costs)
+        if not ok.all():
+            self._explain_infeasible(node, t, z)
+        u = y[:, :m] - y[:, m:]
+        lo = np.clip(np.diag(u[:m]), self.u_lo, self.u_hi)
+        hi = np.clip(np.diag(u[m:]), self.u_lo, self.u_hi)
+        return Admissible(self.input_names, lo, hi)
+
+    def adversary(self, node: str, t: float, z: np.ndarray, u: np.ndarray) -> np.ndarray:
+        return np.zeros((len(_states(z, len(self.state_names))), 0))
+
+    def step(self, t: float, z: np.ndarray, u: np.ndarray, d: np.ndarray,
+             dt: float) -> np.ndarray:
+        """z advanced by dt (a whole number of hz steps) with u held: the exact ZOH model."""
+        repeats = int(round(float(dt) / self.control_period))
+        if repeats < 1 or abs(repeats * self.control_period - float(dt)) > 1e-9 * max(1.0, dt):
+            raise ValueError(f"hz steps by whole multiples of dt = {self.control_period:g}, "
+                             f"got dt = {dt:g}")
+        z = _states(z, len(self.state_names))
+        u = np.asarray(u, dtype=float).reshape(len(z), len(self.input_names))
+        push = u @ self.ctx.B.T + self.ctx.c_sys
+        for _ in range(repeats):
+            z = z @ self.ctx.A.T + push
+        return z
+
+    # -- internals ---------------------------------------------------------------------
+    def _in_state_box(self, z: np.ndarray) -> np.ndarray:
+        lo, hi = self.ctx.state_box.box
+        return np.all((z >= lo) & (z <= hi), axis=1)
+
+    def _drift(self, z: np.ndarray) -> np.ndarray:
+        """A z + c: where the state goes with u = 0."""
+        return z @ self.ctx.A.T + self.ctx.c_sys
+
+    def _steering_problem(self, node: str, k: int) -> PinnedImage:
+        """G ξ - B u+ + B u- = A z + c - c_S over S_{k+1}, with u = u+ - u- and ‖u‖₁ = Σ u±.
+
+        Splitting u keeps every row an equality (milp.solve_equality): u+ in
+        [max(lo, 0), max(hi, 0)], u- in [max(-hi, 0), max(-lo, 0)] spans exactly [lo, hi]."""
+        S = self._next_set(node, k)
+        if id(S) not in self._steering:    # keyed by the set: nodes may share a tube
+            B = self.ctx.B
+            lo = np.concatenate([np.maximum(self.u_lo, 0), np.maximum(-self.u_hi, 0)])
+            hi = np.concatenate([np.maximum(self.u_hi, 0), np.maximum(-self.u_lo, 0)])
+            self._steering[id(S)] = (S, PinnedImage(S, np.hstack([-B, B]), lo, hi))
+        return self._steering[id(S)][1]
+
+    def _explain_infeasible(self, node: str, t: float, z: np.ndarray) -> None:
+        outside = ~self.inside(node, t, z)
+        where = z[outside][0] if outside.any() else z[0]
+        at = ", ".join(f"{n}={v:g}" for n, v in zip(self.state_names, where, strict=True))
+        if outside.any():
+            raise SteeringError(f"the state ({at}) is outside the set of {node} at t = {t:g}: "
+                                "no input keeps it in the tube")
+        raise RuntimeError(f"soundness bug: the state ({at}) is in the set of {node} at "
+                           f"t = {t:g} but no input reaches its next set (Pre promises one)")
+
+
+def controller(ctx: HZContext, nodes: Mapping[str, Value | HZResult]) -> HZController:
+    """The NodeController of a realization: `nodes` maps IR value names to their values."""
+    return HZController(ctx, nodes)
+
+
+def _raw_value(v: Value | HZResult) -> Value:
+    return v.value if isinstance(v, HZResult) else v
+
+
+def _states(z: np.ndarray, n: int) -> np.ndarray:
+    return np.asarray(z, dtype=float).reshape(-1, n)

@@ -1,0 +1,217 @@
+"""The hz NodeController (runtime/policy.py) on specs/double_integrator.spec, horizon
+shortened to 10 s (N = 20 steps of dt = 0.5): every check is against an independent
+LP over the remaining inputs (oracles.py), never against the tube itself."""
+
+from __future__ import annotations
+
+import pathlib
+
+import numpy as np
+import pytest
+from scipy.optimize import linprog
+
+from pyspect_compiler.backends.hz import runtime as rt
+from pyspect_compiler.backends.hz.runtime.policy import SteeringError
+from pyspect_compiler.backends.policy import NodeController
+from pyspect_compiler.compiler import compile_spec
+
+from .oracles import double_integrator, lp_feasible, lp_max_ray, stay_lp
+
+SPEC = pathlib.Path(__file__).parents[3] / "specs" / "double_integrator.spec"
+STEPS, DT = 20, 0.5
+BOX_LO, BOX_HI = np.array([-100.0, -10.0]), np.array([100.0, 10.0])
+P_LO, P_HI = np.array([-50.0, -10.0]), np.array([50.0, 10.0])
+
+
+@pytest.fixture(scope="module")
+def realized(tmp_path_factory):
+    text = SPEC.read_text().replace("horizon 40;", f"horizon {STEPS * DT:g};")
+    assert text != SPEC.read_text()
+    path = tmp_path_factory.mktemp("spec") / "double_integrator.spec"
+    path.write_text(text)
+    compiled = compile_spec(str(path), "hz")
+    roots = {b.name: "%" + b.root.name for b in compiled.ir.blocks}
+    results = compiled.run()
+    return {spec: (roots[spec], results[spec]) for spec in ("safe", "recur")}
+
+
+@pytest.fixture(scope="module")
+def controllers(realized):
+    return {spec: (node, rt.controller(res.ctx, {node: res})) for spec, (node, res)
+            in realized.items()}
+
+
+def _bounds(spec: str):
+    """The constraint on z_j of each spec over a trace of `steps` steps (j = 0..steps)."""
+    if spec == "safe":                                   # G p: p at every step
+        return lambda steps: (lambda j: P_LO, lambda j: P_HI)
+    return lambda steps: (lambda j: P_LO if j == steps else BOX_LO,   # G F p: the box, p at N
+                          lambda j: P_HI if j == steps else BOX_HI)
+
+
+def _oracle(spec: str, k: int):
+    """The exact LP of 'z_k satisfies the spec over the remaining N - k steps'."""
+    left = STEPS - k
+    lo, hi = _bounds(spec)(left)
+    return stay_lp(double_integrator(DT), left, lo, hi)
+
+
+def _satisfies(spec: str, k: int, z: np.ndarray) -> bool:
+    """z_k satisfies the spec over the remaining steps (at k = N: the last step's bounds)."""
+    if k == STEPS:
+        lo, hi = (f(0) for f in _bounds(spec)(0))
+        return bool(np.all((z >= lo - 1e-9) & (z <= hi + 1e-9)))
+    return lp_feasible(*_oracle(spec, k), z)
+
+
+def _inside_states(spec: str, count: int, seed: int = 0) -> np.ndarray:
+    rng = np.random.default_rng(seed)
+    Au, Az, rhs = _oracle(spec, 0)
+    states = []
+    while len(states) < count:
+        z = rng.uniform(BOX_LO, BOX_HI)
+        if lp_feasible(Au, Az, rhs, z):
+            states.append(z)
+    return np.array(states)
+
+
+def _boundary_state(spec: str, direction: np.ndarray, shrink: float) -> np.ndarray:
+    Au, Az, rhs = _oracle(spec, 0)
+    return shrink * lp_max_ray(Au, Az, rhs, direction) * direction
+
+
+def _first_input_range(spec: str, z: np.ndarray, sense: float) -> float:
+    """min (sense = 1) or max (sense = -1) of u_0 over all feasible input sequences."""
+    Au, Az, rhs = _oracle(spec, 0)
+    cost = np.zeros(Au.shape[1])
+    cost[0] = sense
+    res = linprog(cost, A_ub=Au, b_ub=rhs - Az @ z, bounds=(-1, 1), method="highs")
+    assert res.status == 0
+    return float(res.x[0])
+
+
+def test_is_a_node_controller(controllers):
+    _node, ctl = controllers["safe"]
+    assert isinstance(ctl, NodeController)
+    assert ctl.control_period == DT
+    np.testing.assert_allclose(ctl.times, np.arange(STEPS + 1) * DT)
+    assert ctl.adversary("%0", 0.0, np.zeros((3, 2)), np.zeros((3, 1))).shape == (3, 0)
+
+
+@pytest.mark.parametrize("spec", ["safe", "recur"])
+def test_inside_matches_the_exact_lp(controllers, spec):
+    node, ctl = controllers[spec]
+    rng = np.random.default_rng(1)
+    z = rng.uniform(BOX_LO * 1.1, BOX_HI * 1.1, size=(40, 2))
+    Au, Az, rhs = _oracle(spec, 0)
+    expected = np.array([np.all((p >= BOX_LO) & (p <= BOX_HI)) and lp_feasible(Au, Az, rhs, p)
+                         for p in z])
+    assert 0 < expected.sum() < len(z)
+    np.testing.assert_array_equal(ctl.inside(node, 0.0, z), expected)
+    values = ctl.value(node, 0.0, z)
+    assert np.all(values[expected] == 0) and np.all(values[~expected] > 0)
+
+
+@pytest.mark.parametrize("spec", ["safe", "recur"])
+def test_steered_states_stay_in_the_tube(controllers, spec):
+    """From states inside S_0, steer + step keeps z_k in S_k (by the exact LP) for every k."""
+    node, ctl = controllers[spec]
+    z = _inside_states(spec, 6)
+    # states on the boundary too, where the least-norm input has to brake hard
+    z = np.vstack([z, _boundary_state(spec, np.array([40.0, 6.0]), 0.999),
+                   _boundary_state(spec, np.array([-40.0, -8.0]), 0.999)])
+    trace = [z]
+    for k in range(STEPS):
+        u = ctl.steer(node, k * DT, z)
+        assert u.shape == (len(z), 1) and np.all(np.abs(u) <= 1.0)
+        z = ctl.step(k * DT, z, u, np.zeros((len(z), 0)), DT)
+        trace.append(z)
+        assert all(_satisfies(spec, k + 1, p) for p in z), f"left the tube at step {k + 1}"
+    trace = np.array(trace)                                   # (N + 1, states, 2)
+    x = trace[..., 0]
+    tol = 1e-6
+    if spec == "safe":
+        assert np.all(np.abs(x) <= 50 + tol)
+    else:
+        assert np.all(np.abs(x[-1]) <= 50 + tol) and np.all(np.abs(x) <= 100 + tol)
+
+
+def test_least_norm_input_is_zero_deep_inside(controllers):
+    for spec in ("safe", "recur"):
+        node, ctl = controllers[spec]
+        u = ctl.steer(node, 0.0, np.array([[0.0, 0.0], [10.0, -1.0], [-20.0, 2.0]]))
+        np.testing.assert_array_equal(u, 0.0)
+
+
+def test_least_norm_input_matches_the_lp(controllers):
+    """Near the boundary |u_0| is the least over every feasible input sequence."""
+    node, ctl = controllers["safe"]
+    for direction in (np.array([40.0, 6.0]), np.array([-30.0, -9.0]), np.array([45.0, 2.0])):
+        z = _boundary_state("safe", direction, 0.999)
+        u = ctl.steer(node, 0.0, z[None])[0, 0]
+        lo, hi = _first_input_range("safe", z, 1.0), _first_input_range("safe", z, -1.0)
+        least = 0.0 if lo <= 0 <= hi else (lo if lo > 0 else hi)
+        assert u != 0.0
+        assert u == pytest.approx(least, abs=1e-6)
+
+
+def test_admissible_inputs(controllers):
+    node, ctl = controllers["safe"]
+    deep = ctl.admissible(node, 0.0, np.array([0.0, 0.0]))
+    assert deep.inside and not deep.empty
+    np.testing.assert_allclose([deep.lo[0], deep.hi[0]], [-1.0, 1.0])
+    # on the boundary with v > 0 only braking: a one-sided interval [-1, hi], hi < 0
+    z = _boundary_state("safe", np.array([40.0, 6.0]), 0.9999)
+    edge = ctl.admissible(node, 0.0, z)
+    assert edge.inside and edge.lo[0] == pytest.approx(-1.0) and edge.hi[0] < 0
+    assert edge.hi[0] == pytest.approx(_first_input_range("safe", z, -1.0), abs=1e-6)
+    assert edge.input_names == ("u",)
+
+
+def test_outside_states_get_no_input(controllers):
+    node, ctl = controllers["safe"]
+    z = _boundary_state("safe", np.array([40.0, 6.0]), 1.01)
+    assert not ctl.inside(node, 0.0, z[None])[0]
+    with pytest.raises(SteeringError, match=r"outside the set of %0 at t = 0"):
+        ctl.steer(node, 0.0, np.vstack([[0.0, 0.0], z]))
+    adm = ctl.admissible(node, 0.0, z)
+    assert not adm.inside and adm.empty and np.all(np.isnan(adm.lo))
+
+
+def test_inactive_rows_are_not_solved(controllers):
+    node, ctl = controllers["safe"]
+    outside = _boundary_state("safe", np.array([40.0, 6.0]), 1.01)
+    u = ctl.steer(node, 0.0, np.vstack([outside, [0.0, 0.0]]), active=np.array([False, True]))
+    assert u[1, 0] == 0.0
+
+
+def test_step_is_the_exact_zoh_model(controllers):
+    _node, ctl = controllers["safe"]
+    z, u = np.array([[1.0, 2.0], [-3.0, 0.5]]), np.array([[0.5], [-1.0]])
+    one = ctl.step(0.0, z, u, np.zeros((2, 0)), DT)
+    x, v = z[:, 0], z[:, 1]
+    np.testing.assert_allclose(one[:, 0], x + v * DT + u[:, 0] * DT ** 2 / 2)
+    np.testing.assert_allclose(one[:, 1], v + u[:, 0] * DT)
+    two = ctl.step(0.0, z, u, np.zeros((2, 0)), 2 * DT)     # held over two steps
+    np.testing.assert_allclose(two[:, 0], x + v * 2 * DT + u[:, 0] * (2 * DT) ** 2 / 2)
+    with pytest.raises(ValueError, match="whole multiples of dt = 0.5"):
+        ctl.step(0.0, z, u, np.zeros((2, 0)), 0.3)
+
+
+def test_after_the_horizon_nothing_is_steered(controllers):
+    node, ctl = controllers["safe"]
+    np.testing.assert_array_equal(ctl.steer(node, STEPS * DT, np.array([[49.0, 9.0]])), 0.0)
+
+
+def test_pre_lands_in_its_target():
+    """X q: the steered next state is in q (not merely in the pre tube's next set)."""
+    system = double_integrator(DT)
+    ctx = rt.HZContext(system, horizon=4 * DT)
+    q = rt.box(ctx, {"x": (10, 12), "v": (0, 1)})
+    nxt = rt.pre(ctx, q, strong=True)
+    ctl = rt.controller(ctx, {"%1": nxt})
+    z = np.array([[9.5, 1.5], [10.5, 0.0], [11.8, -0.3]])
+    assert ctl.inside("%1", 0.0, z).all()
+    after = ctl.step(0.0, z, ctl.steer("%1", 0.0, z), np.zeros((3, 0)), DT)
+    assert np.all((after >= [10 - 1e-9, -1e-9]) & (after <= [12 + 1e-9, 1 + 1e-9]))
+    assert not ctl.inside("%1", 0.0, np.array([[0.0, 0.0]]))[0]
