@@ -1,18 +1,20 @@
 """The Backend capability protocol: what a backend can compute and how exactly.
 
-A backend declares, for EVERY op of the op table (ir/ops.py), either its
-inherent approximation direction (exact, under, over) or `Unsupported(reason)`
-(a test enforces the coverage). It also says which logic it lowers to by
-default, whether its temporal results are tubes, and whether it can handle a
-system at all. The type checker reads nothing else, so `pyspect check` works
-before any numerical code exists.
+A backend registers, once per op, its inherent approximation direction
+(exact, under, over) and the runtime function that realizes it (`Registry`,
+in the backend's capabilities.py, which imports neither JAX nor scipy); the
+capability table and the calls of generated code derive from it. Every other
+op is `Unsupported(reason)` (a test enforces the coverage). A backend also
+says which logic it lowers to by default, whether its temporal results are
+tubes, and whether it can handle a system at all. The type checker reads
+nothing else, so `pyspect check` works before any numerical code exists.
 """
 
 from __future__ import annotations
 
 import importlib
 from collections.abc import Callable, Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any, Protocol
 
 from ..diagnostics import CompileError, Span
@@ -21,8 +23,8 @@ from ..ir.approx import Approx
 from ..ir.ops import OPS
 from ..ir.typing import Direction, TypingContext, Unsupported
 
-__all__ = ["BACKEND_NAMES", "Backend", "Direction", "SystemProblem", "Unsupported",
-           "get_backend", "logic_level_unsupported", "problem_of", "typing_context"]
+__all__ = ["BACKEND_NAMES", "Backend", "Direction", "Realization", "Registry", "SystemProblem",
+           "Unsupported", "get_backend", "problem_of", "realize", "typing_context"]
 
 BACKEND_NAMES = ("hj", "hz")
 
@@ -45,9 +47,73 @@ def problem_of(build: Callable[[System], Any], system: System) -> SystemProblem 
     return None
 
 
+DirectionOf = Approx | Callable[[Mapping[str, Any]], Approx]  # fixed, or from the options
+
+
+@dataclass(frozen=True)
+class Realization:
+    """How a backend realizes one op: its inherent direction and the runtime function
+    (`rt.<function>(ctx, operands..., attributes...)`) that a generated program calls."""
+
+    direction: DirectionOf
+    function: str
+
+
+@dataclass(frozen=True)
+class Registry:
+    """A backend's one registration per op, and the reasons for every op it lacks.
+
+    Ops of the other time domain are unsupported with `wrong_domain` (formatted with
+    the op's name); logic-level ops are unsupported because the passes lower them.
+    Everything else the backend does not realize must be in `unsupported`, with the
+    reason the checker shows (a test asserts the coverage).
+    """
+
+    backend: str
+    domain: str  # "continuous" | "discrete": the time domain it computes in
+    wrong_domain: str
+    rules: Mapping[str, Realization]
+    unsupported: Mapping[str, str] = field(default_factory=dict)
+
+    def reason(self, op: str) -> str | None:
+        """Why the backend does not realize `op` (None: it does, or nobody said why)."""
+        if op in self.unsupported:
+            return self.unsupported[op]
+        opdef = OPS[op]
+        if opdef.domain not in ("both", self.domain):
+            return self.wrong_domain.format(op=op)
+        if opdef.family == "logic":
+            return (f"{op} is a logic-level op that no pass lowered for {self.backend}"
+                    " (run the default pipeline, or add the missing pass to --passes)")
+        return None
+
+    def capabilities(self, options: Mapping[str, Any]) -> dict[str, Direction]:
+        """op name -> inherent direction or Unsupported, for every op of the table."""
+        table: dict[str, Direction] = {}
+        for op in OPS:
+            rule = self.rules.get(op)
+            if rule is not None:
+                d = rule.direction
+                table[op] = d if isinstance(d, Approx) else d(options)
+            else:
+                table[op] = Unsupported(self.reason(op) or
+                                        f"the {self.backend} backend has no rule for {op}")
+        return table
+
+    def calls(self) -> dict[str, str]:
+        """op name -> the runtime function a generated program calls."""
+        return {op: rule.function for op, rule in self.rules.items()}
+
+
+def realize(direction: DirectionOf, *ops: str) -> dict[str, Realization]:
+    """Each op realized by the runtime function of its own name, with `direction`."""
+    return {op: Realization(direction, op) for op in ops}
+
+
 class Backend(Protocol):
     name: str
     default_logic: str  # "ltl_ct" | "ltl"
+    registry: Registry
 
     def capabilities(self, options: Mapping[str, Any]) -> dict[str, Direction]:
         """op name -> inherent direction or Unsupported, for every op in OPS."""
@@ -57,15 +123,6 @@ class Backend(Protocol):
 
     def system_problem(self, system: System | None) -> SystemProblem | None:
         """Why this backend cannot handle `system` at all, or None."""
-
-
-def logic_level_unsupported(table: dict[str, Direction], backend: str) -> None:
-    """Declare every logic-level op unsupported: the passes must lower them."""
-    for name, opdef in OPS.items():
-        if opdef.family == "logic" and name not in table:
-            table[name] = Unsupported(
-                f"{name} is a logic-level op that no pass lowered for {backend}"
-                " (run the default pipeline, or add the missing pass to --passes)")
 
 
 def get_backend(name: str) -> Backend:
@@ -84,4 +141,3 @@ def typing_context(backend: Backend, options: Mapping[str, Any],
 
 EXACT = Approx.EXACT
 UNDER = Approx.UNDER
-SET_ALGEBRA = ("box", "halfspace", "universe", "empty", "complement", "intersect", "union")

@@ -10,6 +10,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from ..diagnostics import CompileError
+from .base import get_backend
 from .codegen import emit_module, load_module
 
 
@@ -42,7 +43,8 @@ def emit(compiled: Any, specs: Sequence[str] | None = None) -> str:
                            hint="add `horizon T;` (seconds, or steps for a discrete system)")
     backend = importlib.import_module(f".{compiled.backend}.codegen", __package__)
     prelude = backend.prelude(spec_file, compiled.options)
-    return emit_module(compiled.ir, names, spec_file.path, compiled.backend, prelude)
+    calls = get_backend(compiled.backend).registry.calls()
+    return emit_module(compiled.ir, names, spec_file.path, compiled.backend, prelude, calls)
 
 
 @dataclass

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import numpy as np
-from scipy.linalg import expm
 
 from ..diagnostics import CompileError
 from ..frontend.ast import Expr, Num, System
@@ -52,6 +51,8 @@ def zoh(A: np.ndarray, B: np.ndarray, c: np.ndarray,
     n, m = B.shape
     M = np.zeros((n + m + 1, n + m + 1))
     M[:n, :n], M[:n, n:n + m], M[:n, n + m] = A, B, c
+    from scipy.linalg import expm  # here: checking a system (capabilities) needs no scipy
+
     E = expm(M * dt)
     return E[:n, :n], E[:n, n:n + m], E[:n, n + m]
 

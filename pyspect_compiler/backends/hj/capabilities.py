@@ -13,34 +13,26 @@ from typing import Any
 
 from ...dynamics.hj_parts import check_hj
 from ...frontend.ast import System
-from ..base import (
-    EXACT,
-    SET_ALGEBRA,
-    UNDER,
-    Direction,
-    SystemProblem,
-    Unsupported,
-    logic_level_unsupported,
-    problem_of,
-)
+from ..base import EXACT, UNDER, Direction, Registry, SystemProblem, problem_of, realize
 
-DISCRETE = ("HJ solves continuous-time problems; {op} is a discrete-time op"
-            " (logic ltl): use the hz backend")
+REGISTRY = Registry(
+    backend="hj", domain="continuous",
+    wrong_domain=("HJ solves continuous-time problems; {op} is a discrete-time op"
+                  " (logic ltl): use the hz backend"),
+    rules={**realize(EXACT, "box", "halfspace", "universe", "empty", "complement", "intersect",
+                     "union"),
+           **realize(UNDER, "reach", "rci")},  # the paper's convention for grid solutions
+    unsupported={"tl.next": "X (next) is not in ltl_ct, hj's logic: hj has no pre"
+                            " (use the hz backend)"})
 
 
 class HJBackend:
     name = "hj"
     default_logic = "ltl_ct"
+    registry = REGISTRY
 
     def capabilities(self, options: Mapping[str, Any]) -> dict[str, Direction]:
-        table: dict[str, Direction] = {op: EXACT for op in SET_ALGEBRA}
-        table.update(reach=UNDER, rci=UNDER)
-        for op in ("pre", "until_d", "always_d"):
-            table[op] = Unsupported(DISCRETE.format(op=op))
-        table["tl.next"] = Unsupported(
-            "X (next) is not in ltl_ct, hj's logic: hj has no pre (use the hz backend)")
-        logic_level_unsupported(table, self.name)
-        return table
+        return REGISTRY.capabilities(options)
 
     def tubes(self, options: Mapping[str, Any]) -> bool:
         return True

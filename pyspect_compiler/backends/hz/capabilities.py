@@ -15,38 +15,36 @@ from typing import Any
 from ...diagnostics import CompileError
 from ...dynamics.linear import linear_matrices
 from ...frontend.ast import System
-from ..base import (
-    EXACT,
-    SET_ALGEBRA,
-    UNDER,
-    Direction,
-    SystemProblem,
-    Unsupported,
-    logic_level_unsupported,
-    problem_of,
-)
+from ..base import EXACT, UNDER, Direction, Registry, SystemProblem, problem_of, realize
 
 REDUCTIONS = {"exact": EXACT, "none": EXACT, "under": UNDER}
-CONTINUOUS = ("hz works in discrete time; {op} is a continuous-time op (logic ltl_ct):"
-              " use the hj backend, or logic ltl")
+
+
+def _stepping(options: Mapping[str, Any]) -> Direction:
+    """pre, until_d, always_d: exact with exact (or no) reduction, under with `under`."""
+    reduction = options.get("reduction", "exact")
+    if reduction not in REDUCTIONS:
+        raise CompileError(f"unknown hz reduction '{reduction}'",
+                           hint="reduction must be one of " + ", ".join(REDUCTIONS))
+    return REDUCTIONS[reduction]
+
+
+REGISTRY = Registry(
+    backend="hz", domain="discrete",
+    wrong_domain=("hz works in discrete time; {op} is a continuous-time op (logic ltl_ct):"
+                  " use the hj backend, or logic ltl"),
+    rules={**realize(EXACT, "box", "halfspace", "universe", "empty", "complement", "intersect",
+                     "union"),
+           **realize(_stepping, "pre", "until_d", "always_d")})
 
 
 class HZBackend:
     name = "hz"
     default_logic = "ltl"
+    registry = REGISTRY
 
     def capabilities(self, options: Mapping[str, Any]) -> dict[str, Direction]:
-        reduction = options.get("reduction", "exact")
-        if reduction not in REDUCTIONS:
-            raise CompileError(f"unknown hz reduction '{reduction}'",
-                               hint="reduction must be one of " + ", ".join(REDUCTIONS))
-        direction = REDUCTIONS[reduction]
-        table: dict[str, Direction] = {op: EXACT for op in SET_ALGEBRA}
-        table.update(pre=direction, until_d=direction, always_d=direction)
-        for op in ("reach", "rci"):
-            table[op] = Unsupported(CONTINUOUS.format(op=op))
-        logic_level_unsupported(table, self.name)
-        return table
+        return REGISTRY.capabilities(options)
 
     def tubes(self, options: Mapping[str, Any]) -> bool:
         value = options.get("tubes", True)
