@@ -24,7 +24,7 @@ SMALL_HJ = {"grid": (41, 41), "accuracy": "first", "integrator": "rk1", "time_sa
 
 
 def analytic_safe(x: np.ndarray, v: np.ndarray) -> np.ndarray:
-    """DESIGN.md §8: (x, v) can stay in |x| <= 50 iff |x| <= 50 and |x + v|v|/2| <= 50."""
+    """docs/semantics.md: (x, v) can stay in |x| <= 50 iff |x| <= 50 and |x + v|v|/2| <= 50."""
     return (np.abs(x) <= 50) & (np.abs(x + v * np.abs(v) / 2.0) <= 50)
 
 
@@ -45,7 +45,7 @@ def run_generated(compiled, tmp_path: Path) -> tuple[subprocess.CompletedProcess
 
 
 def test_generated_hj_module_runs_alone_and_its_set_is_the_analytic_one(hj_safe, tmp_path):
-    """The standalone module's saved set, checked against DESIGN's analytic set (not against
+    """The standalone module's saved set, checked against the analytic set (not against
     the API, which runs the very same text): a bound emitted wrong shows here."""
     compiled, api_result = hj_safe
     done, out = run_generated(compiled, tmp_path)
@@ -87,7 +87,7 @@ def saved_hz_contains(saved: Mapping[str, np.ndarray], z: np.ndarray) -> bool:
 
 
 def test_generated_hz_module_runs_alone_and_its_set_is_the_exact_one(tmp_path):
-    """The standalone module's saved set against an exact LP over u_0..u_79 (DESIGN §8), at
+    """The standalone module's saved set against an exact LP over u_0..u_79 (docs/semantics.md), at
     points 0.5 % inside and outside its boundary: a bound emitted wrong shows here."""
     compiled = compile_spec(DI, backend="hz", spec="safe")
     api = compiled.run(specs=["safe"]).results["safe"]
@@ -200,7 +200,7 @@ def test_discrete_spec_with_next_runs_on_hz(capsys):
 
 
 def two_steps_lp(x0: np.ndarray) -> bool:
-    """Brute force for `safe & X (safe & X home)`: an LP over u0, u1 (box kept, as DESIGN §4)."""
+    """Brute force for `safe & X (safe & X home)`: an LP over u0, u1 (docs/semantics.md)."""
     from scipy.optimize import linprog
 
     A = np.array([[1.0, 0.5], [0.0, 1.0]])
