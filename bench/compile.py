@@ -17,8 +17,8 @@ import sys
 import time
 
 from pyspect_compiler.backends.base import get_backend, typing_context
-from pyspect_compiler.backends.options import backend_options
 from pyspect_compiler.frontend import parse
+from pyspect_compiler.frontend.overrides import backend_options
 from pyspect_compiler.ir.build import build_program
 from pyspect_compiler.ir.checker import check
 from pyspect_compiler.passes import default_pipeline, run_pipeline

@@ -24,13 +24,7 @@ def build_parser() -> argparse.ArgumentParser:
         description="Compile temporal-logic specifications to reachability programs.")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
     for name in COMMANDS:
-        try:
-            module = importlib.import_module(f".commands.{name}", __package__)
-        except ModuleNotFoundError as err:
-            if err.name and err.name.endswith(f"commands.{name}"):
-                continue  # command not built yet
-            raise
-        module.register(sub)
+        importlib.import_module(f".commands.{name}", __package__).register(sub)
     return parser
 
 

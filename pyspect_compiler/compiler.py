@@ -11,18 +11,15 @@ pass pipeline; types under the ideal backend, where every op is exact) and
 
 from __future__ import annotations
 
-import argparse
-import json
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
 from .backends.base import get_backend, typing_context
-from .backends.options import apply_overrides, backend_options
 from .diagnostics import CompileError
 from .frontend import parse
 from .frontend.ast import SpecFile
-from .ir.approx import Approx
+from .frontend.overrides import apply_overrides, backend_options
 from .ir.build import build_program
 from .ir.checker import Verdict, check
 from .ir.core import Program, Value
@@ -107,40 +104,3 @@ def _option_text(value: Any) -> str:
     if isinstance(value, tuple | list):
         return ",".join(str(v) for v in value)
     return str(value)
-
-
-def check_with_backend(spec_file: SpecFile, args: argparse.Namespace) -> int:
-    """`pyspect check FILE --backend B`: verdict and root type per spec; 2 if any is rejected.
-
-    `spec_file` comes with the --set overrides applied (commands/check.py does that).
-    """
-    compiled = compile_spec(spec_file, args.backend, allow_over=args.allow_over)
-    if getattr(args, "json", False):
-        print(json.dumps([_verdict_json(compiled, v) for v in compiled.verdicts.values()],
-                         indent=2))
-    else:
-        for v in compiled.verdicts.values():
-            print(_verdict_line(compiled, v))
-            if v.error is not None:
-                print(v.error.render())
-            elif v.warning:
-                print(f"warning: {v.warning}")
-    return 0 if all(v.accepted for v in compiled.verdicts.values()) else 2
-
-
-def _verdict_line(compiled: Compiled, v: Verdict) -> str:
-    head = f"{v.spec}: {'accepted' if v.accepted else 'rejected'} on {compiled.backend}" \
-           f" (logic {compiled.logic})"
-    if not v.accepted and v.root.type.approx in (Approx.EXACT, Approx.UNDER):
-        return head  # rejected for another reason (the system): no certifying type to show
-    return f"{head}: {v.root.type}"
-
-
-def _verdict_json(compiled: Compiled, v: Verdict) -> dict[str, Any]:
-    out = {"spec": v.spec, "backend": compiled.backend, "logic": compiled.logic,
-           "accepted": v.accepted, "type": str(v.root.type),
-           "approx": str(v.root.type.approx), "kind": v.root.type.kind,
-           "reasons": list(v.reasons)}
-    if v.error is not None:
-        out["location"] = v.error.span.location()
-    return out

@@ -22,11 +22,12 @@ from ..frontend.ast import System
 from ..ir.approx import Approx
 from ..ir.ops import OPS
 from ..ir.typing import Direction, TypingContext, Unsupported
+from ..options import BACKENDS, check_backend_name
 
 __all__ = ["BACKEND_NAMES", "Backend", "Direction", "Realization", "Registry", "SystemProblem",
            "Unsupported", "get_backend", "problem_of", "realize", "typing_context"]
 
-BACKEND_NAMES = ("hj", "hz")
+BACKEND_NAMES = BACKENDS  # the option schema names the backends
 
 
 @dataclass(frozen=True)
@@ -126,9 +127,7 @@ class Backend(Protocol):
 
 
 def get_backend(name: str) -> Backend:
-    if name not in BACKEND_NAMES:
-        raise CompileError(f"unknown backend '{name}'",
-                           hint="valid backends: " + ", ".join(BACKEND_NAMES))
+    check_backend_name(name)
     return importlib.import_module(f".{name}.capabilities", __package__).BACKEND
 
 

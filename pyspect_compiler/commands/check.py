@@ -1,20 +1,24 @@
 """`pyspect check FILE`: the front end's verdict and a summary of the spec.
 
 Without --backend it parses and resolves the file and prints what it found;
-with --backend it hands the resolved file to the compiler pipeline, up to the
-approximation type check.
+with --backend it runs the compiler pipeline on the resolved file, up to the
+approximation type check, and prints each spec's verdict.
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+from typing import Any
 
-from ..backends.options import BACKENDS, apply_overrides, backend_options
-from ..diagnostics import CompileError
+from ..compiler import Compiled, compile_spec
 from ..frontend import parse_file
 from ..frontend.ast import SpecFile, VarDecl
+from ..frontend.overrides import apply_overrides, backend_options
 from ..frontend.printer import format_formula, format_value
+from ..ir.approx import Approx
+from ..ir.checker import Verdict
+from ..options import BACKENDS
 from .common import add_spec_args
 
 DEFAULT_LOGIC = "backend default (hj: ltl_ct, hz: ltl)"
@@ -45,15 +49,40 @@ def run(args: argparse.Namespace) -> int:
 
 
 def backend_check(spec_file: SpecFile, args: argparse.Namespace) -> int:
-    try:
-        from ..compiler import check_with_backend
-    except ImportError as err:
-        if getattr(err, "name", None) not in (None, "pyspect_compiler.compiler"):
-            raise
-        raise CompileError("the backend check is unavailable in this build "
-                           "(pyspect_compiler.compiler is missing)", spec_file.span,
-                           hint="run `pyspect check FILE` without --backend") from None
-    return check_with_backend(spec_file, args)
+    """`pyspect check FILE --backend B`: verdict and root type per spec; 2 if any is rejected.
+
+    `spec_file` comes with the --set overrides applied.
+    """
+    compiled = compile_spec(spec_file, args.backend, allow_over=args.allow_over)
+    if getattr(args, "json", False):
+        print(json.dumps([_verdict_json(compiled, v) for v in compiled.verdicts.values()],
+                         indent=2))
+    else:
+        for v in compiled.verdicts.values():
+            print(_verdict_line(compiled, v))
+            if v.error is not None:
+                print(v.error.render())
+            elif v.warning:
+                print(f"warning: {v.warning}")
+    return 0 if all(v.accepted for v in compiled.verdicts.values()) else 2
+
+
+def _verdict_line(compiled: Compiled, v: Verdict) -> str:
+    head = f"{v.spec}: {'accepted' if v.accepted else 'rejected'} on {compiled.backend}" \
+           f" (logic {compiled.logic})"
+    if not v.accepted and v.root.type.approx in (Approx.EXACT, Approx.UNDER):
+        return head  # rejected for another reason (the system): no certifying type to show
+    return f"{head}: {v.root.type}"
+
+
+def _verdict_json(compiled: Compiled, v: Verdict) -> dict[str, Any]:
+    out = {"spec": v.spec, "backend": compiled.backend, "logic": compiled.logic,
+           "accepted": v.accepted, "type": str(v.root.type),
+           "approx": str(v.root.type.approx), "kind": v.root.type.kind,
+           "reasons": list(v.reasons)}
+    if v.error is not None:
+        out["location"] = v.error.span.location()
+    return out
 
 
 def var_names(decls: tuple[VarDecl, ...]) -> list[str]:

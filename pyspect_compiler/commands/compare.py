@@ -16,8 +16,8 @@ from typing import Any
 import numpy as np
 
 from ..backends.execute import run_compiled
-from ..backends.options import BACKENDS
 from ..diagnostics import CompileError
+from ..options import BACKENDS
 from .run import add_common, compile_for, report, requested, timings
 
 SAMPLE = 2000  # grid points tested by LP when the system is not 2-D

@@ -7,9 +7,10 @@ import pathlib
 import sys
 
 from ..backends.execute import emit
-from ..backends.options import BACKENDS, apply_overrides
 from ..compiler import compile_spec
 from ..frontend import parse_file
+from ..frontend.overrides import apply_overrides
+from ..options import BACKENDS
 from .common import add_spec_args
 
 

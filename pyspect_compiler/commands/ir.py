@@ -10,9 +10,9 @@ import argparse
 import json
 
 from ..backends.base import BACKEND_NAMES
-from ..backends.options import apply_overrides
 from ..compiler import STAGES, compile_spec
 from ..frontend import parse
+from ..frontend.overrides import apply_overrides
 from ..ir.export import program_dot, program_json
 from ..passes import REGISTRY
 

@@ -19,11 +19,12 @@ import time
 from typing import Any
 
 from ..backends.execute import no_such_spec, run_compiled
-from ..backends.options import BACKENDS, apply_overrides, backend_options
 from ..compiler import Compiled, compile_spec
 from ..diagnostics import CompileError, Span
 from ..frontend import parse_file
 from ..frontend.ast import PropRef, SpecDecl, SpecFile
+from ..frontend.overrides import apply_overrides, backend_options
+from ..options import BACKENDS
 from .common import add_spec_args
 
 

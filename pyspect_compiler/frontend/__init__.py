@@ -7,9 +7,9 @@ from collections.abc import Mapping
 from pathlib import Path
 
 from ..diagnostics import CompileError, Span
+from ..utils import gc_paused
 from . import ast
 from .formulas import FormulaRules, check_prop_cycles, resolve_formula
-from .gc_pause import gc_paused
 from .resolve import predicate_scope, resolve_file
 from .syntax import parse_ast
 

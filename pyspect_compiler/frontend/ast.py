@@ -15,6 +15,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 from ..diagnostics import UNKNOWN_SPAN, Span
+from ..options import OptionValue
 
 # ---------------------------------------------------------------- expressions
 
@@ -222,7 +223,6 @@ class SpecDecl:
     span: Span = span_field()
 
 
-OptionValue = float | int | str | tuple  # tuple of OptionValue for lists
 
 
 @dataclass(frozen=True)

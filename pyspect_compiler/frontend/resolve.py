@@ -3,14 +3,14 @@
 Names are checked in source order (a duplicate is reported at its second
 occurrence), constants are folded in order, the system's equations are
 checked and put in state order, props and specs are resolved (formulas.py)
-and backend blocks are validated against backends/options.py.
+and backend blocks are validated against options.py (the schema).
 """
 
 from __future__ import annotations
 
 import math
 
-from ..backends import options as backend_schema
+from .. import options as backend_schema
 from ..diagnostics import CompileError, Span
 from . import ast as A
 from .fold import ROLE_WORDS, Scope, fold, numbers_only

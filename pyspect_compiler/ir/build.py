@@ -11,7 +11,7 @@ from __future__ import annotations
 
 from ..diagnostics import CompileError
 from ..frontend import ast
-from ..frontend.gc_pause import gc_paused
+from ..utils import gc_paused
 from .affine import Chain, Interval, affine_of, constant_of, ordered
 from .builder import Builder
 from .core import Program, Value

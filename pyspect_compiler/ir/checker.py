@@ -14,7 +14,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from ..diagnostics import CompileError
-from ..frontend.gc_pause import gc_paused
+from ..utils import gc_paused
 from .approx import Approx
 from .core import Instr, Program, SpecBlock, Value, make_instr, make_value
 from .printer import format_instr

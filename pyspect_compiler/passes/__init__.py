@@ -12,11 +12,11 @@ verifier after every step, a fused pair being one (the tests always do).
 from __future__ import annotations
 
 from ..diagnostics import CompileError
-from ..frontend.gc_pause import gc_paused
 from ..ir.checker import retype
 from ..ir.core import Program
 from ..ir.typing import IDEAL
 from ..ir.verifier import verify
+from ..utils import gc_paused
 from . import cse, dce, desugar, lower_logic, lower_predicates, nnf, simplify  # noqa: F401
 from .base import FUSED, REGISTRY, Pass, register
 

@@ -82,18 +82,15 @@ def test_help(command, capsys):
     assert "FILE" in capsys.readouterr().out
 
 
-def test_backend_check_is_delegated_to_the_compiler(monkeypatch, capsys):
+def test_backend_check_compiles_the_file_with_its_overrides(monkeypatch, capsys):
     calls = []
-    fake = types.ModuleType("pyspect_compiler.compiler")
-    fake.check_with_backend = lambda spec_file, args: calls.append((spec_file, args)) or 7
-    monkeypatch.setitem(sys.modules, "pyspect_compiler.compiler", fake)
-    assert main(["check", DI, "--backend", "hz", "--allow-over", "--set", "hz.dt=0.25"]) == 7
-    spec_file, args = calls[0]
+
+    def fake_compile(spec_file, backend, allow_over=False):
+        calls.append((spec_file, backend, allow_over))
+        return types.SimpleNamespace(verdicts={})
+
+    monkeypatch.setattr("pyspect_compiler.commands.check.compile_spec", fake_compile)
+    assert main(["check", DI, "--backend", "hz", "--allow-over", "--set", "hz.dt=0.25"]) == 0
+    spec_file, backend, allow_over = calls[0]
     assert spec_file.backend("hz").as_dict() == {"dt": 0.25}
-    assert args.backend == "hz" and args.allow_over
-
-
-def test_backend_check_without_compiler_is_a_clear_error(monkeypatch, capsys):
-    monkeypatch.setitem(sys.modules, "pyspect_compiler.compiler", None)
-    assert main(["check", DI, "--backend", "hj"]) == 2
-    assert "the backend check is unavailable" in capsys.readouterr().err
+    assert backend == "hz" and allow_over

@@ -10,8 +10,8 @@ import pytest
 
 import pyspect_compiler
 from pyspect_compiler import CompileError, parse
-from pyspect_compiler.backends.options import apply_overrides
 from pyspect_compiler.frontend import parse_file
+from pyspect_compiler.frontend.overrides import apply_overrides
 
 SYS = ("system s { state x in [0, 1]; state y in [0, 1]; input u in [0, 1];"
        " disturbance d in [0, 1]; x' = u; y' = x; }\n")

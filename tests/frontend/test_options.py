@@ -7,7 +7,8 @@ from pathlib import Path
 import pytest
 
 from pyspect_compiler import CompileError, parse
-from pyspect_compiler.backends.options import SCHEMA, apply_overrides, backend_options
+from pyspect_compiler.frontend.overrides import apply_overrides, backend_options
+from pyspect_compiler.options import SCHEMA
 
 REPO = Path(__file__).resolve().parents[2]
 DI = parse(REPO / "specs" / "double_integrator.spec")

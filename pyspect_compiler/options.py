@@ -1,17 +1,28 @@
-"""The one schema of backend options: keys, types, defaults, allowed values.
+"""The one schema of backend options: backend names, keys, types, defaults, choices.
 
-`pyspect check` validates `backend hj { ... }` / `backend hz { ... }` blocks
-against it (frontend/resolve.py), the CLI's `--set hj.grid=181,181` goes
-through `apply_overrides`, and the backends read their numerics with
-`backend_options(spec_file, "hj")`, defaults filled in and types normalized.
+Below the front end (it imports only diagnostics): the resolver validates
+`backend hj { ... }` / `backend hz { ... }` blocks against it
+(frontend/resolve.py), the CLI's `--set hj.grid=181,181` is split here and
+applied by frontend/overrides.py, and the backends read their numerics with
+`frontend.overrides.backend_options(spec_file, "hj")`, defaults filled in and
+types normalized. An option is anything with `key`, `value` and `span` (the
+front end's `Option`).
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
+from typing import Protocol
 
-from ..diagnostics import CompileError, Span
-from ..frontend.ast import BackendBlock, Option, OptionValue, SpecFile
+from .diagnostics import CompileError, Span
+
+OptionValue = float | int | str | tuple  # tuple of OptionValue for lists
+
+
+class Option(Protocol):
+    key: str
+    value: OptionValue
+    span: Span
 
 
 @dataclass(frozen=True)
@@ -52,7 +63,7 @@ SCHEMA: dict[str, dict[str, OptionSpec]] = {
 BACKENDS = tuple(SCHEMA)
 
 
-def check_backend_name(name: str, span: Span) -> None:
+def check_backend_name(name: str, span: Span | None = None) -> None:
     if name not in SCHEMA:
         raise CompileError(f"unknown backend '{name}'", span,
                            hint="valid backends: " + ", ".join(BACKENDS))
@@ -120,55 +131,6 @@ def example(key: str) -> str:
                 return "true"
             return str(spec.default)
     return "..."
-
-
-def backend_options(spec_file: SpecFile, backend: str) -> dict[str, OptionValue]:
-    """Every option of `backend`: the spec's values over the defaults, normalized."""
-    schema = SCHEMA[backend]
-    n_states = len(spec_file.system.states) if spec_file.system else None
-    block = spec_file.backend(backend)
-    given = {o.key: o for o in block.options} if block else {}
-    out: dict[str, OptionValue] = {}
-    for key, spec in schema.items():
-        if key in given:
-            out[key] = normalize(spec, given[key], n_states)
-        elif spec.kind == "int_list":
-            out[key] = (DEFAULT_GRID_POINTS,) * (n_states or 0)
-        else:
-            out[key] = spec.default
-    return out
-
-
-def apply_overrides(spec_file: SpecFile, overrides: list[str]) -> SpecFile:
-    """The spec with each `backend.key=value` (the CLI's --set) replacing or adding an option."""
-    n_states = len(spec_file.system.states) if spec_file.system else None
-    blocks = {b.name: b for b in spec_file.backends}
-    for text in overrides:
-        backend, key, value_text, key_span, value_span = split_override(text)
-        check_backend_name(backend, key_span)
-        if not value_text.strip():
-            raise CompileError(f"--set {backend}.{key} has no value", value_span,
-                               hint=f"write e.g. --set {backend}.{key}={example(key)}")
-        value = parse_override_value(text, len(text) - len(value_text))
-        option = Option(key, value, value_span)
-        check_option(backend, option, key_span, n_states)
-        block = blocks.get(backend, BackendBlock(backend, (), key_span))
-        kept = tuple(o for o in block.options if o.key != key)
-        blocks[backend] = replace(block, options=kept + (option,))
-    ordered = tuple(blocks[name] for name in BACKENDS if name in blocks)
-    return replace(spec_file, backends=ordered)
-
-
-def parse_override_value(text: str, start: int) -> OptionValue:
-    """Parse text[start:] as an option value, with error columns counted in the whole `text`."""
-    from ..frontend.syntax import parse_tree
-    from ..frontend.transform import to_ast
-
-    padded = " " * start + text[start:]  # keeps columns aligned with the command line
-    try:
-        return to_ast(parse_tree(padded, "<--set>", start="override_value"), "<--set>", text)
-    except CompileError as err:
-        raise CompileError(err.message, replace(err.span, source=text), err.hint) from None
 
 
 def split_override(text: str) -> tuple[str, str, str, Span, Span]:

@@ -1,4 +1,7 @@
-"""Pausing Python's cyclic garbage collector while the compiler builds big structures.
+"""Small utilities every layer may use (nothing here imports the package).
+
+`gc_paused`: pausing Python's cyclic garbage collector while the compiler
+builds big structures.
 
 Parsing and the passes allocate hundreds of thousands of small objects that
 all stay alive (AST nodes, spans, instructions). Each allocation burst
