@@ -7,8 +7,8 @@ from __future__ import annotations
 import re
 from pathlib import Path
 
-from pyspect_compiler.backends.options import SCHEMA
 from pyspect_compiler.cli import main
+from pyspect_compiler.options import SCHEMA
 
 REPO = Path(__file__).resolve().parents[2]
 README = (REPO / "README.md").read_text(encoding="utf-8")
