@@ -127,6 +127,8 @@ def test_steered_states_stay_in_the_tube(controllers, spec):
         z = ctl.step(k * DT, z, u, np.zeros((len(z), 0)), DT)
         trace.append(z)
         assert all(_satisfies(spec, k + 1, p) for p in z), f"left the tube at step {k + 1}"
+        # the controller agrees, though least-norm inputs ride the boundary (to ~1e-13)
+        assert ctl.inside(node, (k + 1) * DT, z).all()
     trace = np.array(trace)                                   # (N + 1, states, 2)
     x = trace[..., 0]
     tol = 1e-6
@@ -181,8 +183,12 @@ def test_outside_states_get_no_input(controllers):
 def test_inactive_rows_are_not_solved(controllers):
     node, ctl = controllers["safe"]
     outside = _boundary_state("safe", np.array([40.0, 6.0]), 1.01)
-    u = ctl.steer(node, 0.0, np.vstack([outside, [0.0, 0.0]]), active=np.array([False, True]))
+    z, active = np.vstack([outside, [0.0, 0.0]]), np.array([False, True])
+    u = ctl.steer(node, 0.0, z, active=active)          # no SteeringError for row 0
     assert u[1, 0] == 0.0
+    np.testing.assert_array_equal(ctl.inside(node, 0.0, z, active=active), [False, True])
+    assert ctl.value(node, 0.0, z, active=active)[1] == 0.0
+    assert ctl.margin(node, z) is None
 
 
 def test_step_is_the_exact_zoh_model(controllers):

@@ -68,7 +68,7 @@ def membership(S: HybridZonotope, points: np.ndarray) -> np.ndarray:
     if S.known_empty:
         return np.zeros(len(points), dtype=bool)
     if S.box is not None:
-        return np.all((points >= S.box[0]) & (points <= S.box[1]), axis=1)
+        return within(points, *S.box)
     problem = S.cache.get("pinned_membership")
     if problem is None:
         problem = S.cache["pinned_membership"] = PinnedImage(S, np.zeros((S.n, 0)),
@@ -89,8 +89,16 @@ def _in_bounding_box(S: HybridZonotope, points: np.ndarray) -> np.ndarray:
         if len(points) < 2 * S.n:
             return np.ones(len(points), dtype=bool)
         S.cache["bounds"] = bounds(S)
-    lo, hi = S.cache["bounds"]
-    slack = 1e-7 * (1.0 + np.abs(lo) + np.abs(hi))     # the solvers' tolerance, not tighter
+    return within(points, *S.cache["bounds"])
+
+
+def within(points: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
+    """(N,) bool: inside the box [lo, hi] up to the LP solvers' feasibility tolerance.
+
+    The same tolerance as a membership LP: a least-norm input rides the boundary,
+    so steered states land on it up to rounding (~1e-13), and a box test without
+    slack would call them outside while the LP of the same set calls them inside."""
+    slack = 1e-7 * (1.0 + np.abs(lo) + np.abs(hi))
     return np.all((points >= lo - slack) & (points <= hi + slack), axis=1)
 
 

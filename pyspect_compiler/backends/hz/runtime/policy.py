@@ -24,7 +24,7 @@ import numpy as np
 
 from ...policy import Admissible
 from .context import HZContext, Tube, Value, at_step
-from .pinned import PinnedImage, distance, membership
+from .pinned import PinnedImage, distance, membership, within
 from .result import HZResult
 
 
@@ -77,18 +77,31 @@ class HZController:
         return at_step(target, k + 1)
 
     # -- queries -----------------------------------------------------------------------
-    def inside(self, node: str, t: float, z: np.ndarray) -> np.ndarray:
+    def inside(self, node: str, t: float, z: np.ndarray,
+               active: np.ndarray | None = None) -> np.ndarray:
+        """Membership by one LP/MILP per active state (False for the others)."""
         z = _states(z, len(self.state_names))
-        in_box = self._in_state_box(z)          # every set lies in the state box
+        rows = _rows(active, len(z)) & self._in_state_box(z)   # every set lies in the box
         out = np.zeros(len(z), dtype=bool)
-        if in_box.any():
-            out[in_box] = membership(self.set_at(node, t), z[in_box])
+        if rows.any():
+            out[rows] = membership(self.set_at(node, t), z[rows])
         return out
 
-    def value(self, node: str, t: float, z: np.ndarray) -> np.ndarray:
-        """The 1-norm distance from z to the node's set: 0 inside, positive outside."""
-        d = distance(self.set_at(node, t), _states(z, len(self.state_names)))
-        return np.where(d <= 1e-9, 0.0, d)
+    def value(self, node: str, t: float, z: np.ndarray,
+              active: np.ndarray | None = None) -> np.ndarray:
+        """The 1-norm distance from z to the node's set: 0 inside, positive outside
+        (+inf for the rows not active)."""
+        z = _states(z, len(self.state_names))
+        rows = _rows(active, len(z))
+        out = np.full(len(z), np.inf)
+        if rows.any():
+            d = distance(self.set_at(node, t), z[rows])
+            out[rows] = np.where(d <= 1e-9, 0.0, d)
+        return out
+
+    def margin(self, node: str, z: np.ndarray) -> None:
+        """hz sets are exact: no grid-error margin."""
+        return None
 
     def steer(self, node: str, t: float, z: np.ndarray,
               active: np.ndarray | None = None) -> np.ndarray:
@@ -96,7 +109,7 @@ class HZController:
 
         After the horizon (k = N) nothing is left to keep: u = 0 (clipped to the box)."""
         z = _states(z, len(self.state_names))
-        rows = np.ones(len(z), bool) if active is None else np.asarray(active, bool)
+        rows = _rows(active, len(z))
         u = np.tile(np.clip(0.0, self.u_lo, self.u_hi), (len(z), 1))
         k = self.step_of(t)
         if k >= self.ctx.steps or not rows.any():
@@ -151,8 +164,7 @@ class HZController:
 
     # -- internals ---------------------------------------------------------------------
     def _in_state_box(self, z: np.ndarray) -> np.ndarray:
-        lo, hi = self.ctx.state_box.box
-        return np.all((z >= lo) & (z <= hi), axis=1)
+        return within(z, *self.ctx.state_box.box)
 
     def _drift(self, z: np.ndarray) -> np.ndarray:
         """A z + c: where the state goes with u = 0."""
@@ -189,6 +201,10 @@ def controller(ctx: HZContext, nodes: Mapping[str, Value | HZResult]) -> HZContr
 
 def _raw_value(v: Value | HZResult) -> Value:
     return v.value if isinstance(v, HZResult) else v
+
+
+def _rows(active: np.ndarray | None, count: int) -> np.ndarray:
+    return np.ones(count, bool) if active is None else np.asarray(active, bool).reshape(count)
 
 
 def _states(z: np.ndarray, n: int) -> np.ndarray:
