@@ -11,6 +11,7 @@ import pytest
 from scipy.optimize import linprog
 
 from pyspect_compiler.backends.hz import runtime as rt
+from pyspect_compiler.backends.hz.runtime import policy
 from pyspect_compiler.backends.hz.runtime.policy import SteeringError
 from pyspect_compiler.backends.policy import NodeController
 from pyspect_compiler.compiler import compile_spec
@@ -131,11 +132,13 @@ def test_steered_states_stay_in_the_tube(controllers, spec):
         assert ctl.inside(node, (k + 1) * DT, z).all()
     trace = np.array(trace)                                   # (N + 1, states, 2)
     x = trace[..., 0]
-    tol = 1e-6
+    # the spec itself, compared exactly as a monitor does: the policy keeps a margin
+    # (policy.SHRINK), so rounding on the boundary cannot decide the verdict
     if spec == "safe":
-        assert np.all(np.abs(x) <= 50 + tol)
+        assert np.all(np.abs(x) <= 50)
     else:
-        assert np.all(np.abs(x[-1]) <= 50 + tol) and np.all(np.abs(x) <= 100 + tol)
+        assert np.all(np.abs(x[-1]) <= 50) and np.all(np.abs(x) <= 100)
+    assert np.abs(x).max() > 50 - 1e-3 if spec == "safe" else np.abs(x[-1]).max() > 50 - 1e-3
 
 
 def test_least_norm_input_is_zero_deep_inside(controllers):
@@ -221,3 +224,14 @@ def test_pre_lands_in_its_target():
     after = ctl.step(0.0, z, ctl.steer("%1", 0.0, z), np.zeros((3, 0)), DT)
     assert np.all((after >= [10 - 1e-9, -1e-9]) & (after <= [12 + 1e-9, 1 + 1e-9]))
     assert not ctl.inside("%1", 0.0, np.array([[0.0, 0.0]]))[0]
+
+
+def test_a_state_within_the_margin_is_still_steered(controllers, monkeypatch):
+    """Within the margin of the boundary steer falls back to the exact set. The real
+    margin (1e-9) is below the solver's tolerance, so the test widens it to 5 %."""
+    monkeypatch.setattr(policy, "SHRINK", 0.05)
+    node, ctl = controllers["safe"]
+    z = _boundary_state("safe", np.array([40.0, 6.0]), 0.999)[None]
+    u = ctl.steer(node, 0.0, z)
+    assert u[0, 0] == pytest.approx(_first_input_range("safe", z[0], -1.0), abs=1e-6)
+    assert ctl.inside(node, DT, ctl.step(0.0, z, u, np.zeros((1, 0)), DT))[0]

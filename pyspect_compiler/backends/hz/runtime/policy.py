@@ -14,6 +14,17 @@ reduced sets would not be backed by a Pre chain.
 
 A `pre` (X T) node's next state must land in T's set, not in its own: its tube
 records T (`Tube.lands_in`).
+
+Margin: a least-norm input puts the next state exactly on the boundary of S_{k+1}
+whenever u = 0 does not suffice, and then rounding (~1e-13) decides whether an
+independent check (the monitor's x <= 50) sees it inside. So steer first solves
+over S_{k+1} with its continuous factors bounded by 1 - SHRINK: a subset of
+S_{k+1} that is itself a Pre chain (the factors of S_{k+1} are those of S_{k+2},
+of C and of the input), so a state steered into it can be steered into the
+shrunk S_{k+2} again, and the trajectory keeps a margin of about SHRINK times
+the generators (5e-8 in x for |x| <= 50 with SHRINK = 1e-9) while its inputs
+differ from the least-norm ones by O(SHRINK). Only states within that margin of
+the boundary fall back to the exact set.
 """
 
 from __future__ import annotations
@@ -26,6 +37,8 @@ from ...policy import Admissible
 from .context import HZContext, Tube, Value, at_step
 from .pinned import PinnedImage, distance, membership, within
 from .result import HZResult
+
+SHRINK = 1e-9
 
 
 class SteeringError(ValueError):
@@ -48,7 +61,7 @@ class HZController:
         self.u_hi = np.asarray(system.u_hi, dtype=float)
         self.control_period = float(system.dt)
         self.times = np.arange(ctx.steps + 1) * self.control_period
-        self._steering: dict[int, tuple] = {}   # id(S_{k+1}) -> (S_{k+1}, its problem)
+        self._steering: dict[tuple, tuple] = {}  # (id(S_{k+1}), shrink) -> (S, problem)
 
     # -- time and sets ---------------------------------------------------------------
     def step_of(self, t: float) -> int:
@@ -115,7 +128,11 @@ class HZController:
         if k >= self.ctx.steps or not rows.any():
             return u
         m = len(self.input_names)
-        y, ok = self._steering_problem(node, k).solve(self._drift(z[rows]), np.ones(2 * m))
+        drift = self._drift(z[rows])
+        y, ok = self._steering_problem(node, k, SHRINK).solve(drift, np.ones(2 * m))
+        near = ~ok                              # within the margin of the boundary: exact
+        if near.any():
+            y[near], ok[near] = self._steering_problem(node, k).solve(drift[near], np.ones(2 * m))
         if not ok.all():
             self._explain_infeasible(node, t, z[rows][~ok])
         u[rows] = np.clip(y[:, :m] - y[:, m:], self.u_lo, self.u_hi)
@@ -170,18 +187,19 @@ class HZController:
         """A z + c: where the state goes with u = 0."""
         return z @ self.ctx.A.T + self.ctx.c_sys
 
-    def _steering_problem(self, node: str, k: int) -> PinnedImage:
+    def _steering_problem(self, node: str, k: int, shrink: float = 0.0) -> PinnedImage:
         """G ξ - B u+ + B u- = A z + c - c_S over S_{k+1}, with u = u+ - u- and ‖u‖₁ = Σ u±.
 
         Splitting u keeps every row an equality (milp.solve_equality): u+ in
         [max(lo, 0), max(hi, 0)], u- in [max(-hi, 0), max(-lo, 0)] spans exactly [lo, hi]."""
         S = self._next_set(node, k)
-        if id(S) not in self._steering:    # keyed by the set: nodes may share a tube
+        key = (id(S), shrink)               # keyed by the set: nodes may share a tube
+        if key not in self._steering:
             B = self.ctx.B
             lo = np.concatenate([np.maximum(self.u_lo, 0), np.maximum(-self.u_hi, 0)])
             hi = np.concatenate([np.maximum(self.u_hi, 0), np.maximum(-self.u_lo, 0)])
-            self._steering[id(S)] = (S, PinnedImage(S, np.hstack([-B, B]), lo, hi))
-        return self._steering[id(S)][1]
+            self._steering[key] = (S, PinnedImage(S, np.hstack([-B, B]), lo, hi, shrink))
+        return self._steering[key][1]
 
     def _explain_infeasible(self, node: str, t: float, z: np.ndarray) -> None:
         outside = ~self.inside(node, t, z)
