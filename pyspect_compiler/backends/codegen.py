@@ -76,11 +76,14 @@ def emit_instr(instr: Instr, calls: Mapping[str, str] | None = None) -> str:
 
 def emit_program_fn(program: Program, specs: Sequence[str],
                     calls: Mapping[str, str] | None = None) -> str:
-    lines = ["def program(ctx):",
-             '    """One line per IR instruction; returns spec name -> set."""']
+    lines = ["def program(ctx, nodes=()):",
+             '    """One line per IR instruction; returns spec name -> set, and each IR value',
+             "    named in `nodes` ('%0') under its name: a policy reads the sets of a spec's",
+             '    temporal nodes, not only its root."""']
     lines += [emit_instr(i, calls) for i in program_instrs(program, specs)]
     roots = ", ".join(f"{s!r}: {value_name(program.block(s).root)}" for s in specs)
-    lines.append(f"    return {{{roots}}}")
+    lines.append("    kept = locals()")
+    lines.append(f"    return {{{roots}, **{{n: kept['v_' + n[1:]] for n in nodes}}}}")
     return "\n".join(lines) + "\n"
 
 

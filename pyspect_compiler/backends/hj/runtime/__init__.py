@@ -11,11 +11,13 @@ one grid array for a static set, (time_samples, *grid) for a tube.
 
 from .context import ACCURACIES, DTYPES, HJContext, realize
 from .integrators import INTEGRATORS
+from .policy import HJController, controller
 from .result import HJResult
 from .sets import box, complement, empty, halfspace, intersect, union, universe
 from .solver import rci, reach
 
 __all__ = [
-    "ACCURACIES", "DTYPES", "INTEGRATORS", "HJContext", "HJResult", "box", "complement",
+    "ACCURACIES", "DTYPES", "INTEGRATORS", "HJContext", "HJController", "HJResult", "box",
+    "complement", "controller",
     "empty", "halfspace", "intersect", "rci", "reach", "realize", "union", "universe",
 ]

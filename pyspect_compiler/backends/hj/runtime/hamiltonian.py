@@ -48,24 +48,12 @@ def _affine(system: HJSystem, grid: Grid, dtype: str) -> Hamiltonian:
     drift = [_compact(c, grid, dtype) for c in system.drift(zs)]
     u_gain = _matrix(system.input_gain, zs, n, len(system.input_names), grid, dtype)
     d_gain = _matrix(system.dist_gain, zs, n, len(system.dist_names), grid, dtype)
-    u_mid, u_rad = _center_radius(system.u_lo, system.u_hi)
-    d_mid, d_rad = _center_radius(system.d_lo, system.d_hi)
-    # The control minimises and the disturbance maximises p . f:
-    #   min_u (p.g) u = (p.g) c - |p.g| r,   max_d (p.g) d = (p.g) c + |p.g| r.
-    inputs = _input_terms(u_gain, u_mid, -u_rad) + _input_terms(d_gain, d_mid, d_rad)
+    (u_mid, u_signed), (d_mid, d_rad) = signed_boxes(system)
+    inputs = _input_terms(u_gain, u_mid, u_signed) + _input_terms(d_gain, d_mid, d_rad)
+    u_rad = -u_signed  # the Lax-Friedrichs bounds below need magnitudes
 
     def evaluate(p: Sequence):
-        total = 0.0
-        for p_i, f_i in zip(p, drift, strict=True):
-            if f_i is not None:
-                total = total + p_i * f_i
-        for column, mid, rad in inputs:
-            slope = _dot(p, column)
-            if mid != 0.0:
-                total = total + mid * slope
-            if rad != 0.0:
-                total = total + rad * jnp.abs(slope)
-        return total
+        return affine_value(p, drift, inputs)
 
     alphas = []
     for i in range(n):
@@ -80,20 +68,70 @@ def _affine(system: HJSystem, grid: Grid, dtype: str) -> Hamiltonian:
     return _finish(evaluate, alphas, grid, dtype)
 
 
+def signed_boxes(system: HJSystem) -> tuple[tuple[np.ndarray, np.ndarray], ...]:
+    """((u_mid, u_rad), (d_mid, d_rad)) with the control's radius negated.
+
+    The control minimises and the disturbance maximises p . f, so over a box
+    [mid - |rad|, mid + |rad|] both are `box_optimum` with a signed radius:
+        min_u (p.g) u = (p.g) c - |p.g| r,   max_d (p.g) d = (p.g) c + |p.g| r.
+    The solver's Hamiltonian and the policy's inputs (policy.py) read this one rule.
+    """
+    u_mid, u_rad = _center_radius(system.u_lo, system.u_hi)
+    d_mid, d_rad = _center_radius(system.d_lo, system.d_hi)
+    return (u_mid, -u_rad), (d_mid, d_rad)
+
+
+def box_optimum(slope, mid: float, rad: float):
+    """The w in [mid - |rad|, mid + |rad|] extremizing slope * w (rad < 0: min, > 0: max).
+
+    slope * box_optimum(slope, mid, rad) = mid * slope + rad * |slope|, the term
+    `affine_value` adds per input: the policy applies the input the solver assumed.
+    """
+    return mid + rad * jnp.sign(slope)
+
+
+def affine_value(p: Sequence, drift: Sequence[Coefficient], inputs: Sequence) -> object:
+    """H = p . drift + sum over inputs of slope * box_optimum(slope), slope = p . column.
+
+    `inputs` holds (column, mid, signed radius) per input and disturbance; the
+    coefficients are grid arrays for the solver, arrays over states for the policy.
+    """
+    total = 0.0
+    for p_i, f_i in zip(p, drift, strict=True):
+        if f_i is not None:
+            total = total + p_i * f_i
+    for column, mid, rad in inputs:
+        slope = dot(p, column)
+        if mid != 0.0:
+            total = total + mid * slope
+        if rad != 0.0:
+            total = total + rad * jnp.abs(slope)
+    return total
+
+
+def vertex_scores(p: Sequence, flows: Sequence) -> list[list]:
+    """p . f at every (input vertex, disturbance vertex): H = min over u of max over d."""
+    return [[dot(p, f) for f in per_u] for per_u in flows]
+
+
+def box_vertices(lo, hi) -> list[tuple[float, ...]]:
+    """The vertices of a box, in the order vertex_scores' rows and columns use."""
+    return list(itertools.product(*zip(lo, hi, strict=True)))
+
+
 def _vertices(system: HJSystem, grid: Grid, dtype: str) -> Hamiltonian:
     """Inputs enter monotonically: the extrema of p . f lie at box vertices."""
     zs = grid.mesh()
-    u_vertices = list(itertools.product(*zip(system.u_lo, system.u_hi, strict=True)))
-    d_vertices = list(itertools.product(*zip(system.d_lo, system.d_hi, strict=True)))
+    u_vertices = box_vertices(system.u_lo, system.u_hi)
+    d_vertices = box_vertices(system.d_lo, system.d_hi)
     flows = [[[_compact(c, grid, dtype) for c in system.flow(zs, list(u), list(d))]
               for d in d_vertices] for u in u_vertices]
 
     def evaluate(p: Sequence):
         best = None
-        for per_u in flows:
+        for per_u in vertex_scores(p, flows):
             worst = None
-            for f in per_u:
-                value = _dot(p, f)
+            for value in per_u:
                 worst = value if worst is None else jnp.maximum(worst, value)
             best = worst if best is None else jnp.minimum(best, worst)
         return best
@@ -140,7 +178,7 @@ def _center_radius(lo, hi) -> tuple[np.ndarray, np.ndarray]:
     return (lo + hi) / 2, (hi - lo) / 2
 
 
-def _dot(p: Sequence, column: Sequence[Coefficient]):
+def dot(p: Sequence, column: Sequence[Coefficient]):
     total = 0.0
     for p_i, c in zip(p, column, strict=True):
         if c is not None:

@@ -1,0 +1,80 @@
+"""A spec's feedback policy π(t, z, m) -> (u, m'): the mode machine over a NodeController.
+
+`realize_policy(compiled, spec)` generates the spec's program, realizes it
+keeping the sets of the nodes the mode machine reads (program(ctx, nodes=...)),
+and asks the generated module's runtime for its controller; nothing here
+knows which backend that is.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from ..backends.codegen import load_module
+from ..backends.policy import Admissible, NodeController
+from .modes import ModeMachine, build_machine, decide
+
+
+@dataclass
+class Policy:
+    """Callable as policy(t, z, mode=None) -> (u, mode); batched when z is (N, n)."""
+
+    spec: str
+    machine: ModeMachine
+    controller: NodeController
+    result: Any                       # the backend's result of the spec's root
+    spec_file: Any
+    backend: str
+    timings: dict[str, float] = field(default_factory=dict)
+
+    def __call__(self, t: float, z: np.ndarray, mode: Any = None) -> tuple[np.ndarray, Any]:
+        z = np.asarray(z, dtype=float)
+        single = z.ndim == 1
+        batch = z.reshape(-1, len(self.controller.state_names))
+        modes = self.initial_modes(len(batch)) if mode is None else \
+            np.broadcast_to(np.asarray(mode, dtype=np.int64), (len(batch),))
+        u, _, following = decide(self.machine, self.controller, float(t), batch, modes)
+        return (u[0], int(following[0])) if single else (u, following)
+
+    def initial_modes(self, count: int) -> np.ndarray:
+        return np.full(count, self.machine.start, dtype=np.int64)
+
+    def inside(self, z: np.ndarray, t: float = 0.0) -> np.ndarray:
+        """(N,) bool: the states are in the spec's set at time t."""
+        return self.controller.inside(self.machine.root, t, np.atleast_2d(z))
+
+    def admissible(self, z: Mapping[str, float] | np.ndarray, t: float = 0.0) -> Admissible:
+        """The least-restrictive input set at one state (of the spec's root node)."""
+        return self.controller.admissible(self.machine.root, t, self.state_vector(z))
+
+    def state_vector(self, z: Mapping[str, float] | np.ndarray) -> np.ndarray:
+        names = self.controller.state_names
+        if isinstance(z, Mapping):
+            return np.array([float(z[n]) for n in names])
+        return np.asarray(z, dtype=float).reshape(len(names))
+
+
+def realize_policy(compiled: Any, spec: str | None = None) -> Policy:
+    """Compile-realize-wrap: the policy of one accepted spec of `compiled`."""
+    from ..backends.execute import accepted_specs, emit  # the one emit path
+
+    names = accepted_specs(compiled, [spec] if spec else None)
+    if len(names) != 1:
+        raise ValueError(f"pick one spec for a policy: {', '.join(names)}")
+    name = names[0]
+    machine = build_machine(compiled.ir, name)
+    start = time.perf_counter()
+    module = load_module(emit(compiled, [name]), f"pyspect_{compiled.backend}_policy")
+    ctx = module.CONTEXT(None)
+    results = module.rt.realize(ctx, lambda c: module.program(c, nodes=machine.nodes))
+    realized = time.perf_counter()
+    controller = module.rt.controller(ctx, {n: results[n] for n in machine.nodes})
+    timings = {"realize_s": realized - start,
+               "xla_compile_s": float(getattr(ctx, "xla_compile_s", 0.0))}
+    return Policy(name, machine, controller, results[name], compiled.spec_file,
+                  compiled.backend, timings)
