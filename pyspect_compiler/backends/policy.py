@@ -93,11 +93,17 @@ class NodeController(Protocol):
     times: np.ndarray          # the sample/step times the node sets are known at
     control_period: float      # default hold time of an input (hj: solver step; hz: dt)
 
-    def inside(self, node: str, t: float, z: np.ndarray) -> np.ndarray:
-        """(N,) bool: z is in the set of `node` at time t."""
+    def inside(self, node: str, t: float, z: np.ndarray,
+               active: np.ndarray | None = None) -> np.ndarray:
+        """(N,) bool: z is in the set of `node` at time t (rows not `active`: unused)."""
 
-    def value(self, node: str, t: float, z: np.ndarray) -> np.ndarray:
+    def value(self, node: str, t: float, z: np.ndarray,
+              active: np.ndarray | None = None) -> np.ndarray:
         """(N,) float, <= 0 inside (hz: 0 inside, +inf outside); picks a union's branch."""
+
+    def margin(self, node: str, z: np.ndarray) -> np.ndarray | None:
+        """(N,) the grid-error margin of `node`'s value at t = 0 around each z, or None for
+        an exact backend (hz): a failure from |value| <= margin is grid error."""
 
     def steer(self, node: str, t: float, z: np.ndarray,
               active: np.ndarray | None = None) -> np.ndarray:

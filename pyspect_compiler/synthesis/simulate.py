@@ -140,10 +140,9 @@ def simulate(policy: Policy, z0: np.ndarray, disturbance: str = "worst", seed: i
     traj = np.stack(zs, axis=1)
     verdicts = monitor_batch(policy.spec_file, policy.spec, times, traj)
     satisfied = np.array([v.satisfied for v in verdicts], dtype=bool)
-    margin = getattr(ctl, "margin", None)
     z0 = traj[:, 0]
-    value0 = ctl.value(machine.root, 0.0, z0) if margin is not None else None
-    margins = margin(machine.root, z0) if margin is not None else None
+    margins = ctl.margin(machine.root, z0)
+    value0 = ctl.value(machine.root, 0.0, z0) if margins is not None else None
     m, nd = len(ctl.input_names), len(ctl.dist_names)
     return Simulation(policy.spec, policy.backend, tuple(ctl.state_names),
                       tuple(ctl.input_names), tuple(ctl.dist_names), times, traj,
