@@ -109,11 +109,13 @@ def test_generated_hz_module_runs_alone_and_its_set_is_the_exact_one(tmp_path):
 def test_emitted_hz_program_has_one_line_per_instruction():
     compiled = compile_spec(DI, backend="hz", spec="safe")
     source = emit(compiled, ["safe"])
-    body = source.split("def program(ctx):\n", 1)[1].split("\n\n", 1)[0].splitlines()
-    assert body[1:] == [
+    body = source.split("def program(ctx, nodes=()):\n", 1)[1].split("\n\n", 1)[0]
+    body = body.split('"""\n', 1)[1].splitlines()  # after the docstring
+    assert body == [
         "    v_p = rt.box(ctx, {'x': (-50.0, 50.0)})  # 15:10 x in [-50, 50]",
         "    v_0 = rt.always_d(ctx, v_p)  # 17:14 G p",
-        "    return {'safe': v_0}",
+        "    kept = locals()",
+        "    return {'safe': v_0, **{n: kept['v_' + n[1:]] for n in nodes}}",
     ]
     assert "B=np.array([[0.125], [0.5]], dtype=float)" in source  # ZOH with dt = 0.5
 
