@@ -1,0 +1,87 @@
+"""Sampled trajectories, checked and prepared for the monitor.
+
+A batch of N traces shares one time axis: `times` (K,), strictly increasing,
+the last sample at the horizon; `states` (N, K, n_states) in declaration order.
+The state box is the universe: `in_box` says, per trace and sample, whether the
+state lies in it. Which axes the box constrains is one function (`bounds_axis`),
+so that a new kind of axis (`open`: a computational window of an unbounded axis)
+only needs a line there.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..diagnostics import CompileError
+from ..frontend import ast as A
+
+# A trajectory must end at the horizon; float time axes built by arange/cumsum
+# land within rounding of it, never as far as this relative tolerance.
+HORIZON_RTOL = 1e-6
+
+
+@dataclass(frozen=True)
+class Trace:
+    """N sampled trajectories on one time axis, as the monitor reads them."""
+
+    times: np.ndarray   # (K,) float
+    values: np.ndarray  # (N, K, n) float; periodic axes wrapped into their interval
+    in_box: np.ndarray  # (N, K) bool: inside the state box (the universe)
+    index: dict[str, int]  # state name -> axis
+
+    @property
+    def shape(self) -> tuple[int, int]:
+        return self.in_box.shape
+
+
+def bounds_axis(var: A.VarDecl) -> bool:
+    """Whether leaving [lo, hi] on this axis leaves the universe.
+
+    A periodic axis wraps around instead; an `open` axis (a window of an
+    unbounded axis, DESIGN §4) may be left. `open` is read with getattr because
+    the front end gains that field later; until then every axis has open=False.
+    """
+    return not var.periodic and not getattr(var, "open", False)
+
+
+def system_of(spec_file: A.SpecFile) -> A.System:
+    if spec_file.system is None:
+        raise CompileError("the spec file declares no system, so a trajectory has no states",
+                           spec_file.span, hint="declare `system NAME { state ...; }`")
+    return spec_file.system
+
+
+def make_trace(spec_file: A.SpecFile, times: np.ndarray, states: np.ndarray) -> Trace:
+    """The checked Trace of `states` (N, K, n) sampled at `times` (K,); ValueError if misshapen."""
+    system = system_of(spec_file)
+    times = check_times(times, spec_file.horizon)
+    states = np.asarray(states, dtype=float)
+    n = len(system.states)
+    names = ", ".join(v.name for v in system.states)
+    if states.ndim != 3 or states.shape[1:] != (times.shape[0], n):
+        raise ValueError(f"states must have shape (N, K, n) = (N, {times.shape[0]}, {n}) "
+                         f"(K samples of the states {names}), got {states.shape}")
+    values = states.copy()
+    in_box = np.isfinite(states).all(axis=2)  # a diverged (inf/nan) state is in no set
+    for i, var in enumerate(system.states):
+        if var.periodic:
+            period = var.hi - var.lo
+            values[:, :, i] = var.lo + np.mod(states[:, :, i] - var.lo, period)
+        if bounds_axis(var):
+            in_box &= (states[:, :, i] >= var.lo) & (states[:, :, i] <= var.hi)
+    index = {v.name: i for i, v in enumerate(system.states)}
+    return Trace(times, values, in_box, index)
+
+
+def check_times(times: np.ndarray, horizon: float | None) -> np.ndarray:
+    times = np.asarray(times, dtype=float)
+    if times.ndim != 1 or times.shape[0] < 1:
+        raise ValueError(f"times must be a 1-D array of K >= 1 samples, got shape {times.shape}")
+    if not np.isfinite(times).all() or (np.diff(times) <= 0).any():
+        raise ValueError("times must be finite and strictly increasing")
+    if horizon is not None and abs(times[-1] - horizon) > HORIZON_RTOL * max(1.0, abs(horizon)):
+        raise ValueError(f"the last sample must be at the horizon {horizon:g}, got "
+                         f"{times[-1]:g}: a shorter trace would leave obligations unchecked")
+    return times

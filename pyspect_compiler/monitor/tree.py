@@ -1,0 +1,148 @@
+"""The monitor's view of a formula: the operators in force, with negation resolved.
+
+With the box as universe, `!φ` is not the Boolean complement of φ on traces: a
+trace that leaves the box satisfies neither `G p` nor `F !p`. Negation means
+what §4's dualities say (`!G a = F !a`, `!(a U b) = !a R !b`, `!X a` = weak
+next of `!a`, a negated predicate is its closed complement), so the monitor
+reads each AST node under a polarity and builds the operator that is in force.
+This is the monitor's own reading of the AST, written apart from the NNF pass.
+
+Every node keeps a `Label`: the AST node (and polarity) it stands for, which is
+what a verdict names. Nodes the reading introduces (the `true` of `F a = true U
+a`, the conjunctions inside `<->`) have no label; blame never stops on them.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass
+
+from ..diagnostics import Span
+from ..frontend import ast as A
+from ..frontend.printer import format_formula
+
+
+@dataclass(frozen=True)
+class Label:
+    """The subformula a node stands for: an AST node, negated or not."""
+
+    node: A.Formula
+    negated: bool = False
+
+    def text(self) -> str:
+        if self.negated:
+            return format_formula(A.Unary("not", self.node))
+        return format_formula(self.node)
+
+    @property
+    def span(self) -> Span:
+        return self.node.span
+
+
+@dataclass(frozen=True, eq=False)
+class Node:
+    """An operator in force. op: const, atom, and, or, G, U, R, W, X (strong), WX (weak)."""
+
+    op: str
+    label: Label | None
+    children: tuple[Node, ...] = ()
+    formula: A.Formula | None = None  # atom: the static formula; const: TrueF or FalseF
+    negated: bool = False             # atom: its closed complement
+
+
+TRUE = A.TrueF()
+FALSE = A.FalseF()
+STATIC = A.PropRef | A.SetLiteral | A.InInterval | A.Compare
+
+
+def const(value: bool, label: Label | None) -> Node:
+    return Node("const", label, formula=TRUE if value else FALSE)
+
+
+def read(f: A.Formula) -> Node:
+    """The operator tree of a formula (props stay references, resolved at the leaves)."""
+    return Reader().read(f, False, None)
+
+
+class Reader:
+    """Reads AST nodes under a polarity; shares the node of a subformula read twice (`<->`)."""
+
+    def __init__(self) -> None:
+        self.cache: dict[tuple[int, bool], Node] = {}
+
+    def read(self, f: A.Formula, neg: bool, label: Label | None) -> Node:
+        # A `!` in force names itself (`!p` is blamed as "!p", with its span); a chain
+        # keeps the outermost. A `!` cancelled by an outer negation leaves its operand.
+        if isinstance(f, A.Unary) and f.op == "not":
+            return self.read(f.arg, not neg, label or (None if neg else Label(f)))
+        key = (id(f), neg)
+        if label is None and key in self.cache:
+            return self.cache[key]
+        node = self.build(f, neg, label or Label(f, neg))
+        if label is None:
+            self.cache[key] = node
+        return node
+
+    def sub(self, f: A.Formula, neg: bool) -> Node:
+        return self.read(f, neg, None)
+
+    def build(self, f: A.Formula, neg: bool, label: Label) -> Node:
+        if isinstance(f, A.TrueF | A.FalseF):
+            return const(isinstance(f, A.TrueF) != neg, label)
+        if isinstance(f, STATIC):
+            return Node("atom", label, formula=f, negated=neg)
+        if isinstance(f, A.Unary):
+            return self.unary(f, neg, label)
+        return BINARY[f.op](self, f.left, f.right, neg, label)
+
+    def unary(self, f: A.Unary, neg: bool, label: Label) -> Node:
+        arg = self.sub(f.arg, neg)
+        if f.op == "X":
+            return Node("WX" if neg else "X", label, (arg,))
+        always = (f.op == "G") != neg          # !F a = G !a, !G a = F !a
+        if always:
+            return Node("G", label, (arg,))
+        return Node("U", label, (const(True, None), arg))
+
+    def pair(self, left: A.Formula, lneg: bool, right: A.Formula, rneg: bool):
+        return self.sub(left, lneg), self.sub(right, rneg)
+
+
+def read_and(r: Reader, a, b, neg: bool, label: Label) -> Node:
+    return Node("or" if neg else "and", label, r.pair(a, neg, b, neg))
+
+
+def read_or(r: Reader, a, b, neg: bool, label: Label) -> Node:
+    return Node("and" if neg else "or", label, r.pair(a, neg, b, neg))
+
+
+def read_implies(r: Reader, a, b, neg: bool, label: Label) -> Node:
+    # a -> b = !a | b; its negation a & !b
+    return Node("and" if neg else "or", label, r.pair(a, not neg, b, neg))
+
+
+def read_iff(r: Reader, a, b, neg: bool, label: Label) -> Node:
+    # a <-> b = (a & b) | (!a & !b); its negation (a & !b) | (!a & b)
+    first = Node("and", None, r.pair(a, False, b, neg))
+    second = Node("and", None, r.pair(a, True, b, not neg))
+    return Node("or", label, (first, second))
+
+
+def read_until(r: Reader, a, b, neg: bool, label: Label) -> Node:
+    return Node("R" if neg else "U", label, r.pair(a, neg, b, neg))   # !(a U b) = !a R !b
+
+
+def read_release(r: Reader, a, b, neg: bool, label: Label) -> Node:
+    return Node("U" if neg else "R", label, r.pair(a, neg, b, neg))   # !(a R b) = !a U !b
+
+
+def read_weak_until(r: Reader, a, b, neg: bool, label: Label) -> Node:
+    if not neg:
+        return Node("W", label, r.pair(a, False, b, False))
+    not_a, not_b = r.pair(a, True, b, True)                   # !(a W b) = !b U (!a & !b)
+    return Node("U", label, (not_b, Node("and", None, (not_a, not_b))))
+
+
+BINARY: Mapping[str, object] = {"and": read_and, "or": read_or, "implies": read_implies,
+                                "iff": read_iff, "U": read_until, "R": read_release,
+                                "W": read_weak_until}
