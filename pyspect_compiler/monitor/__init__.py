@@ -24,10 +24,11 @@ Periodic axes wrap and never leave B. At sample k:
 
 A trace satisfies the spec when its formula holds at k = 0. When it does not,
 the verdict names the first failing time and subformula, defined operator by
-operator in monitor/blame.py: the sample at which an obligation still in force
-fails, and the innermost subformula whose failure makes the root false there
-(`G p`: the first sample where p or the box fails, subformula `p`; `F p` never
-reached: the horizon, subformula `F p`). A negated subformula is printed with
+operator in monitor/blame.py: the earliest sample by which the trace has certainly
+falsified the formula (whatever follows), found from the obligations in force, and
+the innermost subformula whose failure decides it then (`G p`: the first sample
+where p or the box fails, subformula `p`; `F p` never reached: the horizon,
+subformula `F p`). A negated subformula is printed with
 its `!`; a negated predicate that the negation reached through another operator
 (`!(p | q)` fails because p holds) is printed `!p` with the span of p.
 """
@@ -40,7 +41,7 @@ import numpy as np
 
 from ..diagnostics import CompileError, Span
 from ..frontend import ast as A
-from .blame import blame
+from .blame import first_failure
 from .evaluate import Evaluation
 from .trace import make_trace
 from .tree import Label, read
@@ -77,7 +78,7 @@ def monitor_batch(spec_file: A.SpecFile, spec: str, times: np.ndarray,
     ev = Evaluation(trace, {p.name: p.body for p in spec_file.props})
     satisfied = ev(root)[:, 0]
     failing = np.flatnonzero(~satisfied)
-    when, who = blame(ev, root, failing, np.zeros(failing.size, dtype=np.int64))
+    when, who = first_failure(ev, root, failing)
     verdicts = [SATISFIED] * satisfied.size
     texts: dict[int, str] = {}
     for n, k, label in zip(failing, when, who, strict=True):

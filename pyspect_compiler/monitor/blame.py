@@ -1,23 +1,26 @@
 """The first failing time and subformula of a trace that does not satisfy a formula.
 
-`blame(node, n, k)` is called where node is false on trace n at sample k (all
-three are arrays over the failing traces) and answers, per trace, the sample
-and the subformula that make it false there, by the operator in force:
+For every node, trace n and sample k where the node is false, `Blame` computes
+`when[n, k]`, the earliest sample by which the trace has certainly falsified the
+node (whatever it does afterwards), and `who[n, k]`, the subformula whose failure
+decides it then. Both are (N, K) arrays built bottom-up like the truth values,
+by the operator in force:
 
 - a predicate, `true`, `false`: itself, at k;
-- `a & b`: the child that fails first (the left one on a tie);
-- `a | b`: both fail; the disjunction is lost when the later one fails, so
-  that one, at its time; on a tie the disjunction itself (also `->`, `<->`);
-- `G a`: a at the first k' >= k where a fails;
-- `a W b`: a at the first k' >= k where a fails (b had not come);
-- `a R b`: b at the first k' >= k where b fails (a & b had not released it);
-- `a U b`, `F b`: if a fails at some k' >= k before b came, a there (for `F`,
-  whose a is the box, the `F` itself at the first sample out of the box);
-  otherwise b never came: the `U`/`F` itself at the last sample (the horizon);
-- `X a`: the `X` itself at k if k is the last sample or outside the box, else a
-  at k + 1; the weak next of `!X a` likewise, but it cannot fail at the end.
+- `a & b`: the conjunct decided first (the left one on a tie);
+- `a | b`: both fail; lost when the later one is decided: that one; on a tie
+  the disjunction itself (also `->` and `<->`, read as disjunctions);
+- `G a`: the failure of a at some k' >= k decided first (on a tie the earliest k');
+- `a U b`: a witness is a k' >= k where a fails with b failing on k..k', or, for
+  U only, b failing up to the horizon; it is decided when a's failure at k' and
+  every failure of b on k..k' are. The earliest witness: a's failure if it comes
+  last (or ties), else the `U` itself (also `F b = true U b`: leaving the box);
+- `a W b`: as U without the horizon witness; `a R b`: `b W (a & b)`;
+- `X a`: a at k + 1, or the `X` itself at k when k is the last sample or outside
+  the box; the weak next (of `!X`) likewise, but it cannot fail at the end.
 
-A node the tree reader introduced (no label) passes the blame to its parent.
+So the part of a trace up to `when` already falsifies the formula. A node the
+tree reader introduced (no label) passes the naming to its parent (`self` = -1).
 """
 
 from __future__ import annotations
@@ -25,76 +28,136 @@ from __future__ import annotations
 import numpy as np
 
 from .evaluate import Evaluation
-from .temporal import first_from
-from .tree import Node
+from .tree import Label, Node
 
-Blame = tuple[np.ndarray, np.ndarray]  # (sample index (M,), Label or None per trace (M,))
-
-
-def blame(ev: Evaluation, node: Node, n: np.ndarray, k: np.ndarray) -> Blame:
-    when, who = RULES.get(node.op, blame_self)(ev, node, n, k)
-    if node.label is not None:
-        who = np.where(who == None, node.label, who)  # noqa: E711 (elementwise on objects)
-    return when, who
+SELF = -1
+NEVER = np.iinfo(np.int32).max // 2  # no witness (the node holds there)
+INDEX = np.int32                     # sample indices and label ids
+Explained = tuple[np.ndarray, np.ndarray]  # when (M, K), who (M, K) label ids
 
 
-def labels(size: int, label=None) -> np.ndarray:
-    out = np.empty(size, dtype=object)
-    out[:] = [label] * size
-    return out
+class Blame:
+    """(when, who) per node on the traces `rows` (the failing ones), memoized;
+    `labels[i]` is the Label with id i."""
+
+    def __init__(self, ev: Evaluation, rows: np.ndarray) -> None:
+        self.ev = ev
+        self.rows = rows
+        self.box = ev.box[rows]
+        self.labels: list[Label] = []
+        self.label_ids: dict[int, int] = {}
+        self.memo: dict[int, Explained] = {}
+        k = self.box.shape[1]
+        self.samples = np.broadcast_to(np.arange(k, dtype=INDEX), self.box.shape)
+
+    def __call__(self, node: Node) -> Explained:
+        if id(node) not in self.memo:
+            when, who = RULES.get(node.op, explain_self)(self, node)
+            if node.label is not None:
+                who = np.where(who == SELF, self.label_id(node.label), who)
+            self.memo[id(node)] = (when, who)
+        return self.memo[id(node)]
+
+    def label_id(self, label: Label) -> int:
+        if id(label) not in self.label_ids:
+            self.label_ids[id(label)] = len(self.labels)
+            self.labels.append(label)
+        return self.label_ids[id(label)]
+
+    def failing(self, node: Node) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(fails, when, who) of a node: fails is (N, K) bool."""
+        when, who = self(node)
+        return ~self.ev(node)[self.rows], when, who
 
 
-def blame_self(ev: Evaluation, node: Node, n: np.ndarray, k: np.ndarray) -> Blame:
-    return k.copy(), labels(k.size)
+def explain_self(b: Blame, node: Node) -> Explained:
+    return b.samples.copy(), np.full(b.samples.shape, SELF, dtype=INDEX)
 
 
-def blame_and(ev: Evaluation, node: Node, n: np.ndarray, k: np.ndarray) -> Blame:
-    when, who = np.full(k.size, np.iinfo(np.int64).max), labels(k.size)
-    for child in node.children:
-        fails = np.flatnonzero(~ev(child)[n, k])
-        t, w = blame(ev, child, n[fails], k[fails])
-        earlier = t < when[fails]  # strict: the left child keeps a tie
-        when[fails[earlier]], who[fails[earlier]] = t[earlier], w[earlier]
-    return when, who
+def conjoin(a, c) -> Explained:
+    """The earlier decided of two failing conjuncts (left on a tie); a, c = (fails, when, who)."""
+    (fa, ta, wa), (fc, tc, wc) = a, c
+    when = np.where(fa, ta, NEVER)
+    use_c = fc & (tc < when)
+    return np.where(use_c, tc, when), np.where(use_c, wc, wa)
 
 
-def blame_or(ev: Evaluation, node: Node, n: np.ndarray, k: np.ndarray) -> Blame:
-    (ta, wa), (tb, wb) = (blame(ev, child, n, k) for child in node.children)
-    who = np.where(ta > tb, wa, wb)
-    who[ta == tb] = None  # lost at once: the disjunction itself
-    return np.maximum(ta, tb), who
+def explain_and(b: Blame, node: Node) -> Explained:
+    return conjoin(*(b.failing(child) for child in node.children))
 
 
-def at_first_failure(ev: Evaluation, child: Node, n: np.ndarray, k: np.ndarray) -> Blame:
-    fail = first_from(~ev(child))[n, k]
-    return blame(ev, child, n, fail)
+def explain_or(b: Blame, node: Node) -> Explained:
+    (ta, wa), (tc, wc) = (b(child) for child in node.children)
+    who = np.where(ta > tc, wa, wc)
+    return np.maximum(ta, tc), np.where(ta == tc, SELF, who)
 
 
-def blame_always(ev: Evaluation, node: Node, n: np.ndarray, k: np.ndarray) -> Blame:
-    return at_first_failure(ev, node.children[0], n, k)
+def explain_always(b: Blame, node: Node) -> Explained:
+    fails, when, who = b.failing(node.children[0])
+    k = when.shape[1]
+    # The earliest decided failure at k' >= k, ties to the smallest k': one running
+    # minimum over keys that order by (when, k').
+    key = np.where(fails, when.astype(np.int64) * (k + 1) + b.samples, np.iinfo(np.int64).max)
+    best = np.minimum.accumulate(key[:, ::-1], axis=1)[:, ::-1]
+    where = np.minimum(best % (k + 1), k - 1)
+    return (best // (k + 1)).astype(INDEX), np.take_along_axis(who, where, axis=1)
 
 
-def blame_release(ev: Evaluation, node: Node, n: np.ndarray, k: np.ndarray) -> Blame:
-    return at_first_failure(ev, node.children[1], n, k)
+def explain_until(b: Blame, node: Node, to_horizon: bool = True) -> Explained:
+    hold, target = (b.failing(child) for child in node.children)
+    return until_witness(hold, target, to_horizon)
 
 
-def blame_until(ev: Evaluation, node: Node, n: np.ndarray, k: np.ndarray) -> Blame:
-    hold = node.children[0]
-    last = ev.box.shape[1] - 1
-    fail = first_from(~ev(hold))[n, k]
-    when, who = np.full(k.size, last), labels(k.size)  # the target never came
-    broke = fail <= last
-    when[broke], who[broke] = blame(ev, hold, n[broke], fail[broke])
-    return when, who
+def explain_weak_until(b: Blame, node: Node) -> Explained:
+    return explain_until(b, node, to_horizon=False)
 
 
-def blame_next(ev: Evaluation, node: Node, n: np.ndarray, k: np.ndarray) -> Blame:
-    last = ev.box.shape[1] - 1
-    when, who = k.copy(), labels(k.size)  # no next step, or outside the box now
-    onward = (k < last) & ev.box[n, k]
-    when[onward], who[onward] = blame(ev, node.children[0], n[onward], k[onward] + 1)
-    return when, who
+def explain_release(b: Blame, node: Node) -> Explained:
+    a, c = (b.failing(child) for child in node.children)
+    both = conjoin(a, c)
+    return until_witness(c, (a[0] | c[0], *both), to_horizon=False)   # b W (a & b)
 
 
-RULES = {"and": blame_and, "or": blame_or, "G": blame_always, "W": blame_always,
-         "R": blame_release, "U": blame_until, "X": blame_next, "WX": blame_next}
+def until_witness(hold, target, to_horizon: bool) -> Explained:
+    """The earliest decided witness of a failing `hold U target` (see the module doc),
+    by a backward pass over the samples; hold, target = (fails, when, who)."""
+    # Sample-major copies: each step of the pass reads contiguous rows.
+    hold_fails, hold_when, hold_who = (np.ascontiguousarray(a.T) for a in hold)
+    target_fails, target_when = (np.ascontiguousarray(a.T) for a in target[:2])
+    k, n = hold_when.shape
+    when, who = np.empty((k, n), dtype=INDEX), np.empty((k, n), dtype=INDEX)
+    later_t = np.full(n, k - 1 if to_horizon else NEVER, dtype=INDEX)  # the horizon witness
+    later_w = np.full(n, SELF, dtype=INDEX)
+    for i in range(k - 1, -1, -1):
+        here_t = np.where(hold_fails[i], hold_when[i], NEVER)
+        use_here = here_t <= later_t
+        t = np.where(use_here, here_t, later_t)
+        w = np.where(use_here, hold_who[i], later_w)
+        decided_later = target_when[i] > t       # the target's failure here must be decided
+        when[i] = np.where(decided_later, target_when[i], t)
+        who[i] = np.where(decided_later, SELF, w)
+        # a witness beyond i needs the target to fail at i too
+        later_t = np.where(target_fails[i], when[i], NEVER)
+        later_w = who[i]
+    return when.T, who.T
+
+
+def explain_next(b: Blame, node: Node) -> Explained:
+    _, when, who = b.failing(node.children[0])
+    onward = b.box.copy()
+    onward[:, -1] = False
+    later_t, later_w = np.empty_like(when), np.empty_like(who)
+    later_t[:, :-1], later_w[:, :-1] = when[:, 1:], who[:, 1:]
+    return np.where(onward, later_t, b.samples), np.where(onward, later_w, SELF)
+
+
+RULES = {"and": explain_and, "or": explain_or, "G": explain_always, "U": explain_until,
+         "W": explain_weak_until, "R": explain_release, "X": explain_next, "WX": explain_next}
+
+
+def first_failure(ev: Evaluation, root: Node, traces: np.ndarray) -> tuple[np.ndarray, list]:
+    """(sample index, Label) of each failing trace in `traces`, at k = 0."""
+    blame = Blame(ev, traces)
+    when, who = blame(root)
+    return when[:, 0], [blame.labels[i] for i in who[:, 0]]
+

@@ -148,12 +148,14 @@ def test_the_monitor_agrees_with_the_definition(formula: str, states: np.ndarray
     assert [v.satisfied for v in verdicts] == [reference(spec_file, z) for z in states]
 
 
-def disjunctive(f: A.Formula, neg: bool = False) -> bool:
-    """Whether f is, under its negations, an `|` (or `->`, `<->`): blamed as a whole on a tie."""
+def static_and_not_disjunctive(f: A.Formula, neg: bool = False) -> bool:
+    """A predicate whose failure is its own (not a disjunction, blamed whole on a tie)."""
     if isinstance(f, A.Unary) and f.op == "not":
-        return disjunctive(f.arg, not neg)
-    ors = ("or", "implies", "iff") if not neg else ("and", "iff")
-    return isinstance(f, A.Binary) and f.op in ors
+        return static_and_not_disjunctive(f.arg, not neg)
+    if isinstance(f, A.Unary | A.Binary) and f.op in A.TEMPORAL_OPS:
+        return False
+    return not (isinstance(f, A.Binary) and f.op in (("and", "iff") if neg else
+                                                     ("or", "implies", "iff")))
 
 
 @settings(max_examples=100, deadline=None)
@@ -164,10 +166,12 @@ def test_the_blame_is_a_failing_subformula_and_the_prefix_decides(formula, state
         if verdict.satisfied:
             continue
         k = int(verdict.time)
-        # The printed subformula is spec text, and (unless a tie blamed a whole
-        # disjunction) it is false at the failing time.
+        # The printed subformula is spec text. A blamed predicate is false at the
+        # failing time (a temporal one names an obligation begun earlier and lost
+        # then: `p U X r` begun at 0 is lost at 1 when r fails at 1, though
+        # `p U X r` evaluated afresh at 1 may hold).
         blamed = spec_of(verdict.subformula, len(z))
-        if not disjunctive(blamed.spec("s").body):
+        if static_and_not_disjunctive(blamed.spec("s").body):
             assert not reference(blamed, z, k), (verdict.subformula, k)
         # Whatever the trace does after the failing time, the spec still fails.
         tail = data.draw(st.lists(st.tuples(st.sampled_from(A_VALUES),

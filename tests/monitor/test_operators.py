@@ -72,6 +72,12 @@ CASES = [
     ("G p | G q", "pq q -", (2, "q")),
     ("G p | G q", "pq - -", (1, "G p | G q")),
     ("p | q", "- -", (0, "p | q")),
+    # the time is when the failure is decided, whatever follows
+    ("p U G true", "- o", (1, "p U G true")),   # p failed at 0, but G true might have held
+    ("p U X q", "- - q", (1, "p U X q")),       # ... until q fails at 1
+    ("p U X q", "- q -", True),
+    ("G F p", "- - -", (2, "F p")),
+    ("G (p | X X q)", "p - - -", (3, "q")),     # at 1: !p, and q fails at 3
     # !: dualities with the box as universe, not the Boolean complement of traces
     ("!G p", "p - p", True),
     ("!G p", "p p p", (2, "!G p")),
