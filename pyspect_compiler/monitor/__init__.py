@@ -78,18 +78,18 @@ def monitor_batch(spec_file: A.SpecFile, spec: str, times: np.ndarray,
     ev = Evaluation(trace, {p.name: p.body for p in spec_file.props})
     satisfied = ev(root)[:, 0]
     failing = np.flatnonzero(~satisfied)
-    when, who = first_failure(ev, root, failing)
+    when, who, labels = first_failure(ev, root, failing)
     verdicts = [SATISFIED] * satisfied.size
-    texts: dict[int, str] = {}
-    for n, k, label in zip(failing, when, who, strict=True):
-        verdicts[n] = failure(trace.times[k], label, texts)
+    shared: dict[tuple[int, int], Verdict] = {}  # one (frozen) Verdict per time and subformula
+    for n, k, label in zip(failing.tolist(), when.tolist(), who.tolist(), strict=True):
+        if (k, label) not in shared:
+            shared[k, label] = failure(trace.times[k], labels[label])
+        verdicts[n] = shared[k, label]
     return verdicts
 
 
-def failure(time: float, label: Label, texts: dict[int, str]) -> Verdict:
-    if id(label) not in texts:  # print each blamed subformula once per batch
-        texts[id(label)] = label.text()
-    return Verdict(False, float(time), texts[id(label)], label.span)
+def failure(time: float, label: Label) -> Verdict:
+    return Verdict(False, float(time), label.text(), label.span)
 
 
 def find_spec(spec_file: A.SpecFile, name: str) -> A.SpecDecl:

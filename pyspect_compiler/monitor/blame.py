@@ -155,9 +155,10 @@ RULES = {"and": explain_and, "or": explain_or, "G": explain_always, "U": explain
          "W": explain_weak_until, "R": explain_release, "X": explain_next, "WX": explain_next}
 
 
-def first_failure(ev: Evaluation, root: Node, traces: np.ndarray) -> tuple[np.ndarray, list]:
-    """(sample index, Label) of each failing trace in `traces`, at k = 0."""
+def first_failure(ev: Evaluation, root: Node,
+                  traces: np.ndarray) -> tuple[np.ndarray, np.ndarray, list[Label]]:
+    """(sample index, label id) of each failing trace in `traces` at k = 0, and the labels."""
     blame = Blame(ev, traces)
     when, who = blame(root)
-    return when[:, 0], [blame.labels[i] for i in who[:, 0]]
+    return when[:, 0], who[:, 0], blame.labels
 

@@ -64,13 +64,13 @@ def make_trace(spec_file: A.SpecFile, times: np.ndarray, states: np.ndarray) -> 
         raise ValueError(f"states must have shape (N, K, n) = (N, {times.shape[0]}, {n}) "
                          f"(K samples of the states {names}), got {states.shape}")
     values = states.copy()
-    in_box = np.isfinite(states).all(axis=2)  # a diverged (inf/nan) state is in no set
+    in_box = np.ones(states.shape[:2], dtype=bool)
     for i, var in enumerate(system.states):
+        axis = states[:, :, i]
         if var.periodic:
-            period = var.hi - var.lo
-            values[:, :, i] = var.lo + np.mod(states[:, :, i] - var.lo, period)
-        if bounds_axis(var):
-            in_box &= (states[:, :, i] >= var.lo) & (states[:, :, i] <= var.hi)
+            values[:, :, i] = var.lo + np.mod(axis - var.lo, var.hi - var.lo)
+        # a diverged (inf/nan) state is in no set: nan fails both bounds
+        in_box &= ((axis >= var.lo) & (axis <= var.hi)) if bounds_axis(var) else np.isfinite(axis)
     index = {v.name: i for i, v in enumerate(system.states)}
     return Trace(times, values, in_box, index)
 

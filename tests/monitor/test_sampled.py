@@ -130,3 +130,26 @@ def test_a_batch_needs_three_dimensions() -> None:
 def test_bad_times_are_a_value_error(times: np.ndarray, message: str) -> None:
     with pytest.raises(ValueError, match=message):
         monitor(CAR, "follow", times, car(2 * T))
+
+
+def overtaking_trace(speed: float, left_lane: tuple[float, float]) -> tuple[np.ndarray, ...]:
+    """The paper's case (specs/overtaking.spec): x, y, theta, v every 0.25 s, driving at
+    `speed` from x = -40 in the right lane, in the left lane during `left_lane`."""
+    t = np.linspace(0.0, 15.0, 61)
+    x = -40 + speed * t
+    y = np.where((t >= left_lane[0]) & (t <= left_lane[1]), 1.75, -1.75)
+    return t, np.stack([x, y, np.zeros_like(t), np.full_like(t, speed)], axis=1)
+
+
+def test_the_overtaking_task_passes_the_slow_car_and_fails_behind_it(repo_root) -> None:
+    spec_file = parse(repo_root / "specs" / "overtaking.spec")
+    # at 30 m/s the gap to the slow car (16 m/s, 0..40 m ahead) closes at 14 m/s: level
+    # with it on t in [2.9, 5.7], in the left lane on [2, 6.5], then ahead of it (goal)
+    t, passing = overtaking_trace(30.0, (2.0, 6.5))
+    assert monitor(spec_file, "task", t, passing).satisfied
+    # at 20 m/s in the right lane the ego car reaches the slow car at t = 10: on the
+    # boundary of d, which the closed set !d contains; inside d from the next sample
+    t, behind = overtaking_trace(20.0, (99.0, 99.0))
+    verdict = monitor(spec_file, "task", t, behind)
+    assert (verdict.time, verdict.subformula) == (10.25, "!d")
+    assert verdict.span.source_line().startswith("spec task")
