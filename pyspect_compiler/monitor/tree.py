@@ -10,6 +10,10 @@ This is the monitor's own reading of the AST, written apart from the NNF pass.
 Every node keeps a `Label`: the AST node (and polarity) it stands for, which is
 what a verdict names. Nodes the reading introduces (the `true` of `F a = true U
 a`, the conjunctions inside `<->`) have no label; blame never stops on them.
+
+A new operator (a windowed `F[a,b]`, DESIGN §12) is a reading here, with its
+dual (`!F[a,b] φ = G[a,b] !φ`), carrying its window on the Node; a truth
+function in temporal.py; and a rule in blame.py.
 """
 
 from __future__ import annotations
