@@ -3,20 +3,22 @@
 `plot_results` draws, for each spec, the set at a few times (t = 0 first) in
 two chosen states, with the other states fixed by `--slice`; several backends
 are overlaid in one axes per time, as in the paper's Fig. 2/3 (hj green, hz
-blue). `plot_tube_3d` draws a set over (state, state, t) like Fig. 5.
+blue). `plot_tube_3d` draws a set over (state, state, t) like Fig. 5. A
+result is drawn from the 2-D slices it gives through the result protocol
+(backends/result.py): values on a grid (a filled level set) or polygons.
 """
 
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
-from typing import Any
 
 import numpy as np
 
+from .backends.result import GridPlane, Plane, Polygons, SetResult
 from .diagnostics import CompileError, Span
 from .frontend.ast import SpecFile
 
-COLORS = {"hj": "tab:green", "hz": "tab:blue"}
+COLORS = {"hj": "tab:green", "hz": "tab:blue"}  # by backend name; others orange
 OBSTACLE = "tab:red"  # props drawn with --show, as D in the paper's Fig. 5
 
 
@@ -61,55 +63,36 @@ def parse_slice(text: str | None, spec_file: SpecFile) -> tuple[tuple[int, int],
     return dims, fixed
 
 
-def hj_slice(result: Any, t: float, dims: tuple[int, int], fixed: Mapping[int, float]):
-    """(axis0, axis1, V over them) at time t, other states at their nearest grid index."""
-    values = np.asarray(result.at(t))
-    axes = result.grid.axes
-    index: list[Any] = []
-    for i in range(values.ndim):
-        if i in dims:
-            index.append(slice(None))
-        else:
-            index.append(int(np.argmin(np.abs(np.asarray(axes[i]) - fixed[i]))))
-    plane = values[tuple(index)]
-    if dims[0] > dims[1]:
-        plane = plane.T
-    return np.asarray(axes[dims[0]]), np.asarray(axes[dims[1]]), plane
-
-
-def hz_polygons(result: Any, t: float, dims: tuple[int, int], fixed: Mapping[int, float]):
-    """The hz set at time t, in the plotted states, as a list of polygons (k x 2 arrays)."""
-    from .backends.hz.runtime.project import slice_polygons
-
-    return slice_polygons(result.at(float(t)), dims, fixed)
-
-
 def plot_times(spec_file: SpecFile, count: int = 3) -> list[float]:
     """t = 0, then later times up to 7/8 of the horizon (the paper shows t=0 and t=35 of 40)."""
     horizon = float(spec_file.horizon or 0.0)
     return [0.0] if count == 1 or horizon == 0 else list(np.linspace(0, 0.875 * horizon, count))
 
 
-def _draw(ax, backend: str, result: Any, t: float, dims, fixed, color: str | None = None
-          ) -> None:
-    color = color or COLORS.get(backend, "tab:orange")
-    if backend == "hj":
-        a0, a1, plane = hj_slice(result, t, dims, fixed)
-        if np.any(plane <= 0):
-            ax.contourf(a0, a1, plane.T, levels=[float(plane.min()) - 1.0, 0.0],
-                        colors=[color], alpha=0.45)
-            ax.contour(a0, a1, plane.T, levels=[0.0], colors=[color], linewidths=1.2)
-    else:
-        for poly in hz_polygons(result, t, dims, fixed):
+def color_of(backend: str) -> str:
+    return COLORS.get(backend, "tab:orange")
+
+
+def _draw(ax, plane: Plane, color: str) -> None:
+    if isinstance(plane, GridPlane):
+        values = plane.values
+        if np.any(values <= 0):
+            ax.contourf(plane.axis0, plane.axis1, values.T,
+                        levels=[float(values.min()) - 1.0, 0.0], colors=[color], alpha=0.45)
+            ax.contour(plane.axis0, plane.axis1, values.T, levels=[0.0], colors=[color],
+                       linewidths=1.2)
+    elif isinstance(plane, Polygons):
+        for poly in plane.polygons:
             ax.fill(poly[:, 0], poly[:, 1], color=color, alpha=0.45, lw=1.2, ec=color)
 
 
-def plot_results(results: Mapping[str, Mapping[str, Any]], spec_file: SpecFile, path: str,
-                 times: Sequence[float] | None = None, slice_text: str | None = None,
-                 shown: tuple[str, Mapping[str, Any]] | None = None) -> str:
+def plot_results(results: Mapping[str, Mapping[str, SetResult]], spec_file: SpecFile,
+                 path: str, times: Sequence[float] | None = None,
+                 slice_text: str | None = None,
+                 shown: Mapping[str, SetResult] | None = None) -> str:
     """Plot {backend: {spec: result}} to `path`: one row per spec, one column per time.
 
-    `shown` = (backend, {prop: result}): props drawn in red on every panel.
+    `shown` = {prop: result}: props drawn in red on every panel.
     """
     plt = _matplotlib()
     dims, fixed = parse_slice(slice_text, spec_file)
@@ -130,16 +113,15 @@ def plot_results(results: Mapping[str, Mapping[str, Any]], spec_file: SpecFile, 
             ax = axes[row][col]
             for backend, per in results.items():
                 if spec in per:
-                    _draw(ax, backend, per[spec], t, dims, fixed)
-            for prop in (shown[1].values() if shown else ()):
-                _draw(ax, shown[0], prop, t, dims, fixed, color=OBSTACLE)
+                    _draw(ax, per[spec].plane(float(t), dims, fixed), color_of(backend))
+            for prop in (shown or {}).values():
+                _draw(ax, prop.plane(float(t), dims, fixed), OBSTACLE)
             ax.set_xlim(states[dims[0]].lo, states[dims[0]].hi)
             ax.set_ylim(states[dims[1]].lo, states[dims[1]].hi)
             ax.set_xlabel(states[dims[0]].name)
             ax.set_ylabel(states[dims[1]].name)
             ax.set_title(f"{spec} at t = {t:g}")
-    handles = [plt.Rectangle((0, 0), 1, 1, color=COLORS.get(b, "tab:orange"), alpha=0.45)
-               for b in results]
+    handles = [plt.Rectangle((0, 0), 1, 1, color=color_of(b), alpha=0.45) for b in results]
     fig.legend(handles, list(results), loc="upper right")
     fig.tight_layout()
     fig.savefig(path, dpi=110)
@@ -147,20 +129,19 @@ def plot_results(results: Mapping[str, Mapping[str, Any]], spec_file: SpecFile, 
     return path
 
 
-def plot_tube_3d(result: Any, spec_file: SpecFile, path: str, slice_text: str | None = None,
-                 obstacles: Sequence[Any] = ()) -> str:
-    """An hj set over (state, state, t): its boundary at each time sample, stacked (Fig. 5)."""
+def plot_tube_3d(result: SetResult, spec_file: SpecFile, path: str,
+                 slice_text: str | None = None, obstacles: Sequence[SetResult] = (),
+                 backend: str = "") -> str:
+    """A set over (state, state, t): its boundary at each of its time samples, stacked
+    (Fig. 5); `obstacles` (props) in red."""
     plt = _matplotlib()
     dims, fixed = parse_slice(slice_text, spec_file)
     states = spec_file.system.states
     fig = plt.figure(figsize=(7.5, 6))
     ax = fig.add_subplot(projection="3d")
-    for res, color in [(result, COLORS["hj"])] + [(o, OBSTACLE) for o in obstacles]:
-        for t in np.asarray(res.times):
-            a0, a1, plane = hj_slice(res, float(t), dims, fixed)
-            if np.any(plane <= 0) and np.any(plane > 0):
-                ax.contour(a0, a1, plane.T, levels=[0.0], colors=[color], offset=float(t),
-                           zdir="z", linewidths=0.9)
+    for res, color in [(result, color_of(backend))] + [(o, OBSTACLE) for o in obstacles]:
+        for t in res.time_samples():
+            _outline_at(ax, res.plane(float(t), dims, fixed), float(t), color)
     ax.set_xlabel(states[dims[0]].name)
     ax.set_ylabel(states[dims[1]].name)
     ax.set_zlabel("t")
@@ -169,3 +150,16 @@ def plot_tube_3d(result: Any, spec_file: SpecFile, path: str, slice_text: str | 
     fig.savefig(path, dpi=110)
     plt.close(fig)
     return path
+
+
+def _outline_at(ax, plane: Plane, t: float, color: str) -> None:
+    """The slice's boundary drawn in the plane z = t of 3-D axes."""
+    if isinstance(plane, GridPlane):
+        values = plane.values
+        if np.any(values <= 0) and np.any(values > 0):
+            ax.contour(plane.axis0, plane.axis1, values.T, levels=[0.0], colors=[color],
+                       offset=t, zdir="z", linewidths=0.9)
+    elif isinstance(plane, Polygons):
+        for poly in plane.polygons:
+            closed = np.vstack([poly, poly[:1]])
+            ax.plot(closed[:, 0], closed[:, 1], np.full(len(closed), t), color=color, lw=0.9)

@@ -1,21 +1,22 @@
 """`pyspect compare FILE --spec NAME --backends hj,hz`: one spec, side by side.
 
 One table (verdict and type, compile and realize time, size) and the share
-of hj grid points at t = 0 on which the backends agree; `--plot` overlays
-the sets at a few times (paper Fig. 2/3). Agreement uses exact hz polygons
-on 2-D systems and exact membership (one LP/MILP a point) on a seeded sample
-of grid points otherwise.
+of grid points at t = 0 on which the backends agree; `--plot` overlays the
+sets at a few times (paper Fig. 2/3). The grid is that of the first result
+that has one (hj's); the other result answers membership on its points
+(hz: exact polygons on 2-D systems, one LP/MILP a point otherwise, on a seeded
+sample of the points). Results are read through the result protocol only.
 """
 
 from __future__ import annotations
 
 import argparse
 import json
-from typing import Any
 
 import numpy as np
 
 from ..backends.execute import run_compiled
+from ..backends.result import GridView, SetResult
 from ..diagnostics import CompileError
 from ..options import BACKENDS
 from .run import add_common, compile_for, report, requested, timings
@@ -42,31 +43,24 @@ def _backends(text: str) -> list[str]:
     return names
 
 
-def hz_inside(result: Any, points: np.ndarray) -> np.ndarray:
-    """Exact hz membership of many points at t = 0."""
-    from ..backends.hz.runtime.milp import contains
-    from ..backends.hz.runtime.project import inside_polygons, slice_polygons
-
-    if points.shape[1] == 2:
-        return inside_polygons(slice_polygons(result.set, (0, 1)), points)
-    return np.array([contains(result.set, p) for p in points])
-
-
-def agreement(hj_result: Any, hz_result: Any) -> tuple[float, int]:
-    """(share of hj grid points where both say the same at t=0, points compared)."""
-    mesh = np.meshgrid(*[np.asarray(a) for a in hj_result.grid.axes], indexing="ij")
-    points = np.stack([m.ravel() for m in mesh], axis=1).astype(float)
-    hj_in = (np.asarray(hj_result.at(0.0)) <= 0).ravel()
+def agreement(on_grid: GridView, other: SetResult) -> tuple[float, int]:
+    """(share of the grid's points where both say the same at t=0, points compared)."""
+    points, grid_in = on_grid.points(), on_grid.inside()
     if points.shape[1] != 2 and len(points) > SAMPLE:
         pick = np.random.default_rng(0).choice(len(points), SAMPLE, replace=False)
-        points, hj_in = points[pick], hj_in[pick]
-    return float(np.mean(hz_inside(hz_result, points) == hj_in)), len(points)
+        points, grid_in = points[pick], grid_in[pick]
+    return float(np.mean(other.inside(points) == grid_in)), len(points)
 
 
-def _size(r: dict) -> str:
-    if "n_gc" in r:
-        return f"{r['n_gc']} gc / {r['n_gb']} gb / {r['n_c']} c"
-    return f"{r['fraction']:.4f} of grid" if r["fraction"] is not None else "-"
+def agreement_of(results: dict[str, SetResult]) -> tuple[float, int, str] | None:
+    """(agreement, points, whose grid) of two realized results, on the grid of the first
+    that has one; None when fewer than two were realized or none has a grid."""
+    for backend, result in results.items():
+        view = result.grid_view(0.0)
+        others = [r for b, r in results.items() if b != backend]
+        if view is not None and others:
+            return (*agreement(view, others[0]), backend)
+    return None
 
 
 def run(args: argparse.Namespace) -> int:
@@ -74,7 +68,7 @@ def run(args: argparse.Namespace) -> int:
         raise CompileError("compare takes exactly one --spec NAME", None,
                            hint="e.g. pyspect compare FILE --spec safe --backends hj,hz")
     name = args.spec[0]
-    rows, results = [], {}
+    rows, briefs, results = [], [], {}
     for backend in _backends(args.backends):
         compiled, compile_s = compile_for(args, backend)
         requested(compiled, args)  # the one spec must exist
@@ -82,22 +76,22 @@ def run(args: argparse.Namespace) -> int:
         if compiled.verdicts[name].accepted:
             realized = run_compiled(compiled, [name])
             result = results.setdefault(backend, {})[name] = realized.results[name]
-        row = report(compiled, name, result, timings(compile_s, realized), args)
+        row, sized = report(compiled, name, result, timings(compile_s, realized), args)
         row["at"] = args.at
         rows.append(row)
-    agree = None
-    if "hj" in results and "hz" in results:
-        agree, count = agreement(results["hj"][name], results["hz"][name])
+        briefs.append(sized.brief if sized else "-")
+    compared = agreement_of({backend: per[name] for backend, per in results.items()})
+    agree, count, gridded = compared if compared else (None, 0, "")
     if args.json:
         print(json.dumps({"spec": name, "backends": rows, "agreement": agree}))
     else:
         print(f"{'backend':8} {'verdict':28} {'compile s':>9} {'realize s':>9}  size")
-        for r in rows:
+        for r, brief in zip(rows, briefs, strict=True):
             verdict = r["type"] if r["accepted"] else "rejected"
             print(f"{r['backend']:8} {verdict:28} {r['compile_s']:9.3f} {r['realize_s']:9.3f}"
-                  f"  {_size(r)}")
+                  f"  {brief}")
         if agree is not None:
-            print(f"agreement at t=0: {agree:.4f} of {count} hj grid points")
+            print(f"agreement at t=0: {agree:.4f} of {count} {gridded} grid points")
         for r in rows:
             if not r["accepted"]:
                 print(r["error"])

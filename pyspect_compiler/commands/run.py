@@ -1,10 +1,11 @@
 """`pyspect run FILE --backend B`: compile, realize and report each spec.
 
 Per spec: accepted and root type, compile and realize time, the set's size
-(hj: fraction of grid points inside at t=0; hz: generators, binaries,
-constraints), membership of `--at`, a boundary warning; `--save`, `--plot`,
-`--json`. The specs of one file are realized together (shared work), so
-`realize_s` is the time of that one realization.
+in its backend's terms (hj: fraction of grid points inside at t=0; hz:
+generators, binaries, constraints), membership of `--at`, warnings; `--save`,
+`--plot`, `--json`. The specs of one file are realized together (shared
+work), so `realize_s` is the time of that one realization. Results are read
+through the result protocol (backends/result.py) only.
 """
 
 from __future__ import annotations
@@ -19,12 +20,14 @@ import time
 from typing import Any
 
 from ..backends.execute import no_such_spec, run_compiled
+from ..backends.hj.cache import enable_compilation_cache
+from ..backends.result import Report, SetResult
 from ..compiler import Compiled, compile_spec
 from ..diagnostics import CompileError, Span
 from ..frontend import parse_file
 from ..frontend.ast import PropRef, SpecDecl, SpecFile
 from ..frontend.overrides import apply_overrides, backend_options
-from ..options import BACKENDS
+from ..options import BACKENDS, SCHEMA
 from .common import add_spec_args
 
 
@@ -83,10 +86,7 @@ def parse_state(text: str, names: tuple[str, ...], flag: str = "--at") -> dict[s
 
 
 def compile_for(args: argparse.Namespace, backend: str) -> tuple[Compiled, float]:
-    if backend == "hj":
-        from ..backends.hj.cache import enable_compilation_cache
-
-        enable_compilation_cache()
+    enable_compilation_cache()  # JAX's disk cache, for whichever backend loads JAX
     start = time.perf_counter()
     spec_file = with_shown_props(apply_overrides(parse_file(args.file), args.overrides),
                                  getattr(args, "show", None))
@@ -134,8 +134,9 @@ def peak_memory_mb() -> float:
     return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
 
 
-def report(compiled: Compiled, name: str, result: Any, timing: dict, args) -> dict:
-    """One spec's report as a JSON-able dict (result None: rejected)."""
+def report(compiled: Compiled, name: str, result: SetResult | None, timing: dict,
+           args: argparse.Namespace) -> tuple[dict[str, Any], Report | None]:
+    """One spec's report as a JSON-able dict, and its result's own Report (None: rejected)."""
     verdict = compiled.verdicts[name]
     out: dict[str, Any] = {"spec": name, "backend": compiled.backend,
                            "accepted": verdict.accepted, "approx": str(verdict.root.type.approx),
@@ -143,26 +144,25 @@ def report(compiled: Compiled, name: str, result: Any, timing: dict, args) -> di
                            "fraction": None, "contains": None}
     if result is None:
         out["error"] = verdict.error.render() if verdict.error else "rejected"
-        return out
-    if compiled.backend == "hj":
-        out["fraction"] = result.fraction()
-        out["touches_boundary"] = bool(result.touches_boundary())
-    else:
-        out["n_gc"], out["n_gb"], out["n_c"] = (int(n) for n in result.sizes())
-        if getattr(args, "fraction", False):
-            out["fraction"] = result.fraction(_grid_for_fraction(compiled))
+        return out, None
+    sized = result.report()
+    out.update(sized.fields)
+    if getattr(args, "fraction", False) and out["fraction"] is None:
+        out["fraction"] = result.fraction(grid_shape=_grid_for_fraction(compiled))
     if args.at:
         state = parse_state(args.at, tuple(s.name for s in compiled.spec_file.system.states))
         out["contains"] = bool(result.contains(state))
-    return out
+    return out, sized
 
 
 def _grid_for_fraction(compiled: Compiled) -> tuple[int, ...]:
-    """hz fractions are counted on the hj grid of the same file, so the two compare."""
-    return tuple(backend_options(compiled.spec_file, "hj")["grid"])
+    """A fraction is counted on the grid the file declares (the first backend's `grid`
+    option), so that the backends' fractions compare."""
+    gridded = next(b for b in BACKENDS if "grid" in SCHEMA[b])
+    return tuple(backend_options(compiled.spec_file, gridded)["grid"])
 
 
-def print_report(r: dict) -> None:
+def print_report(r: dict, sized: Report | None) -> None:
     if not r["accepted"]:
         print(f"{r['spec']}: rejected on {r['backend']}")
         print(r["error"])
@@ -171,15 +171,14 @@ def print_report(r: dict) -> None:
     print(f"  compile {r['compile_s']:.3f} s, backend setup {r['setup_s']:.3f} s,"
           f" realize {r['realize_s']:.3f} s,"
           f" peak memory {r['peak_mem_mb']:.0f} MB")
-    if "n_gc" in r:
-        print(f"  size: {r['n_gc']} continuous generators, {r['n_gb']} binary generators,"
-              f" {r['n_c']} constraints")
+    for line in sized.lines if sized else ():
+        print(f"  {line}")
     if r["fraction"] is not None:
         print(f"  fraction of grid points inside at t=0: {r['fraction']:.4f}")
     if r["contains"] is not None:
         print(f"  at {r['at']}: {'inside' if r['contains'] else 'outside'}")
-    if r.get("touches_boundary"):
-        print("  warning: the set touches the grid boundary; values there are extrapolated")
+    for line in sized.warnings if sized else ():
+        print(f"  {line}")
 
 
 def progress_printer():
@@ -211,13 +210,13 @@ def run(args: argparse.Namespace) -> int:
     reports = []
     for name in names:
         result = realized.results.get(name) if realized and name in accepted else None
-        r = report(compiled, name, result, timing, args)
+        r, sized = report(compiled, name, result, timing, args)
         r["at"] = args.at
-        reports.append(r)
+        reports.append((r, sized))
         if args.save and result is not None:
             result.save(str(save_path(args.save, name, len(accepted) > 1)))
-    for r in reports:
-        print(json.dumps(r)) if args.json else print_report(r)
+    for r, sized in reports:
+        print(json.dumps(r)) if args.json else print_report(r, sized)
     if args.plot and realized:
         results = {n: r for n, r in realized.results.items() if not n.startswith(SHOW)}
         extras = {n[len(SHOW):]: r for n, r in realized.results.items() if n.startswith(SHOW)}
@@ -227,7 +226,8 @@ def run(args: argparse.Namespace) -> int:
 
 def write_plots(compiled: Compiled, results: dict, args: argparse.Namespace,
                 shown: dict | None = None) -> None:
-    """The sets at a few times; for hj with more than two states also the (x, y, t) view.
+    """The sets at a few times; with more than two states also the (x, y, t) view of each
+    result that draws over time (hj).
 
     `shown` maps prop names to realized props, drawn in red over every panel.
     """
@@ -235,12 +235,14 @@ def write_plots(compiled: Compiled, results: dict, args: argparse.Namespace,
 
     spec_file = compiled.spec_file
     plot_results({compiled.backend: results}, spec_file, args.plot, times=args.times,
-                 slice_text=args.slice, shown=(compiled.backend, shown or {}))
+                 slice_text=args.slice, shown=shown or {})
     written = [args.plot]
-    if compiled.backend == "hj" and len(spec_file.system.states) > 2:
+    if len(spec_file.system.states) > 2:
         for name, result in results.items():
+            if not result.draws_over_time:
+                continue
             path = save_path(args.plot, f"{name}_xyt", True)
             obstacles = list((shown or {}).values())
             written.append(str(plot_tube_3d(result, spec_file, str(path), args.slice,
-                                            obstacles)))
+                                            obstacles, backend=compiled.backend)))
     print(f"plots: {', '.join(map(str, written))}", file=sys.stderr)

@@ -8,6 +8,7 @@ else ~/.cache/pyspect-compiler; PYSPECT_CACHE_DIR=off disables it.
 from __future__ import annotations
 
 import os
+import sys
 from pathlib import Path
 
 
@@ -21,12 +22,22 @@ def cache_dir() -> Path | None:
     return Path(base) / "pyspect-compiler"
 
 
+SETTINGS = ("jax_compilation_cache_dir", "jax_persistent_cache_min_compile_time_secs")
+
+
 def enable_compilation_cache() -> None:
-    """Cache every compiled hj program on disk (compile times here are all worth keeping)."""
+    """Cache every compiled hj program on disk (compile times here are all worth keeping).
+
+    Importing JAX costs a second, so it is not imported here: before JAX is loaded
+    the settings go to the environment, which JAX reads when it is (a backend that
+    never loads JAX pays nothing); once it is loaded, to its config."""
     where = cache_dir()
     if where is None:
         return
-    import jax
-
-    jax.config.update("jax_compilation_cache_dir", str(where / "jax"))
-    jax.config.update("jax_persistent_cache_min_compile_time_secs", 0.0)
+    values = (str(where / "jax"), 0.0)
+    jax = sys.modules.get("jax")
+    for name, value in zip(SETTINGS, values, strict=True):
+        if jax is None:
+            os.environ[name.upper()] = str(value)
+        else:
+            jax.config.update(name, value)

@@ -34,34 +34,37 @@ def test_enabling_points_jax_at_the_cache(monkeypatch, tmp_path):
         jax.config.update("jax_compilation_cache_dir", before)
 
 
-# Runs the CLI in a fresh process and counts JAX's own cache events (jax.monitoring).
-COUNT_CACHE_EVENTS = """
+# Runs the CLI in a fresh process; with "count" first, counts JAX's own cache events
+# (jax.monitoring), which needs JAX loaded before the CLI starts.
+CLI_IN_A_FRESH_PROCESS = """
 import json, sys
 from collections import Counter
-import jax.monitoring
 events = Counter()
-jax.monitoring.register_event_listener(lambda name, **kw: events.update([name]))
+if sys.argv[1] == "count":
+    import jax.monitoring
+    jax.monitoring.register_event_listener(lambda name, **kw: events.update([name]))
 from pyspect_compiler.cli import main
-code = main(sys.argv[1:])
+code = main(sys.argv[2:])
 print(json.dumps({"code": code, "hits": events["/jax/compilation_cache/cache_hits"],
                   "misses": events["/jax/compilation_cache/cache_misses"]}))
 """
 
 
-def cli_cache_events(cache: Path) -> dict:
+def cli_run(cache: Path, mode: str) -> dict:
     spec = Path(__file__).resolve().parents[3] / "specs" / "double_integrator.spec"
     argv = ["run", str(spec), "--backend", "hj", "--spec", "safe", "--set", "hj.grid=21,21",
             "--set", "hj.accuracy=first", "--set", "hj.time_samples=3"]
     env = {**os.environ, "PYSPECT_CACHE_DIR": str(cache)}
-    done = subprocess.run([sys.executable, "-c", COUNT_CACHE_EVENTS, *argv], env=env,
-                          capture_output=True, text=True, timeout=300)
+    done = subprocess.run([sys.executable, "-c", CLI_IN_A_FRESH_PROCESS, mode, *argv],
+                          env=env, capture_output=True, text=True, timeout=300)
     assert done.returncode == 0, done.stderr
     return json.loads(done.stdout.splitlines()[-1])
 
 
 def test_a_second_cli_run_loads_every_program_from_the_cache(tmp_path):
-    first = cli_cache_events(tmp_path)
-    second = cli_cache_events(tmp_path)
-    assert first["code"] == second["code"] == 0
-    assert first["hits"] == 0 and first["misses"] > 0  # compiled, and written to the cache
-    assert second == {"code": 0, "hits": first["misses"], "misses": 0}  # nothing compiled
+    """The first run, as the CLI runs (JAX not loaded before it), fills the cache; the
+    second compiles nothing: every XLA program is a cache hit."""
+    assert cli_run(tmp_path, "plain")["code"] == 0
+    assert list((tmp_path / "jax").iterdir())
+    second = cli_run(tmp_path, "count")
+    assert second["code"] == 0 and second["hits"] > 0 and second["misses"] == 0

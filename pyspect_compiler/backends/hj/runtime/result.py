@@ -1,14 +1,21 @@
-"""The host-side result of a realized set: values on the grid, queries, saving."""
+"""The host-side result of a realized set: values on the grid, queries, saving.
+
+`HJResult` implements the backends' result protocol (`backends/result.py`).
+"""
 
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from itertools import product
+from typing import Any, ClassVar
 
 import numpy as np
 
+from ...result import GridPlane, GridView, Report
 from .grid import Grid
+
+BOUNDARY_WARNING = "warning: the set touches the grid boundary; values there are extrapolated"
 
 
 @dataclass(frozen=True)
@@ -19,6 +26,7 @@ class HJResult:
     times: np.ndarray
     values: np.ndarray
     tube: np.ndarray | None
+    draws_over_time: ClassVar[bool] = True  # each tube sample is a grid slice away
 
     def at(self, t: float = 0.0) -> np.ndarray:
         """V over the grid at time t (linear in time between samples)."""
@@ -55,13 +63,45 @@ class HJResult:
     def contains(self, state: Mapping[str, float] | Sequence[float], t: float = 0.0) -> bool:
         return self.value_at(state, t) <= 0.0
 
-    def fraction(self, t: float = 0.0) -> float:
-        """Share of grid points inside the set at time t."""
+    def inside(self, points: np.ndarray, t: float = 0.0) -> np.ndarray:
+        return np.array([self.contains(p, t) for p in np.asarray(points, dtype=float)],
+                        dtype=bool)
+
+    def fraction(self, t: float = 0.0, *, grid_shape: Sequence[int] | None = None) -> float:
+        """Share of grid points inside the set at time t (counted on this result's grid)."""
+        if grid_shape is not None and tuple(grid_shape) != tuple(self.grid.shape):
+            raise ValueError(f"an hj set counts its own grid {tuple(self.grid.shape)}, "
+                             f"not {tuple(grid_shape)}")
         return float(np.mean(self.at(t) <= 0.0))
 
     def touches_boundary(self, t: float = 0.0) -> bool:
         """True when the set reaches a face of the grid (values there are extrapolated)."""
         return bool(np.any(self.at(t)[self.grid.boundary_mask()] <= 0.0))
+
+    def report(self) -> Report:
+        fraction, boundary = self.fraction(), bool(self.touches_boundary())
+        fields: dict[str, Any] = {"fraction": fraction, "touches_boundary": boundary}
+        return Report(fields, (), (BOUNDARY_WARNING,) if boundary else (),
+                      f"{fraction:.4f} of grid")
+
+    def grid_view(self, t: float = 0.0) -> GridView:
+        return GridView(tuple(np.asarray(a) for a in self.grid.axes), np.asarray(self.at(t)))
+
+    def plane(self, t: float, dims: tuple[int, int], fixed: Mapping[int, float]) -> GridPlane:
+        """V over the two states `dims` at time t; every other state at its grid index
+        nearest to `fixed[i]`."""
+        values = np.asarray(self.at(t))
+        axes = self.grid.axes
+        index: list[Any] = [slice(None) if i in dims
+                            else int(np.argmin(np.abs(np.asarray(axes[i]) - fixed[i])))
+                            for i in range(values.ndim)]
+        plane = values[tuple(index)]
+        if dims[0] > dims[1]:
+            plane = plane.T
+        return GridPlane(np.asarray(axes[dims[0]]), np.asarray(axes[dims[1]]), plane)
+
+    def time_samples(self) -> np.ndarray:
+        return np.asarray(self.times, dtype=float)
 
     def save(self, path) -> None:
         arrays = {f"axis_{name}": axis for name, axis in zip(self.grid.names, self.grid.axes,

@@ -1,4 +1,7 @@
-"""Realizing a generated program and the per-value results it returns."""
+"""Realizing a generated program and the per-value results it returns.
+
+`HZResult` implements the backends' result protocol (`backends/result.py`).
+"""
 
 from __future__ import annotations
 
@@ -6,14 +9,18 @@ from collections.abc import Callable, Mapping, Sequence
 
 import numpy as np
 
+from ...result import Polygons, Report
 from .context import HZContext, Tube, Value
 from .milp import contains as hz_contains
+from .project import inside_polygons, slice_polygons
 from .reduce import reduce_exact, reduce_under
 from .zonotope import HybridZonotope
 
 
 class HZResult:
     """One realized value: the set at k = 0, and the tube when the value varies in time."""
+
+    draws_over_time = False  # every step's picture would be its own polygon computation
 
     def __init__(self, ctx: HZContext, value: Value) -> None:
         self.ctx = ctx
@@ -49,16 +56,42 @@ class HZResult:
     def contains(self, state: Mapping[str, float] | Sequence[float], t: float = 0) -> bool:
         return hz_contains(self.at(float(t)), _state_vector(self.ctx, state))
 
+    def inside(self, points: np.ndarray, t: float = 0.0) -> np.ndarray:
+        """Exact membership of many points: point-in-polygon on the exact polygons of a
+        2-D set (a few LPs in all), else one LP/MILP a point."""
+        points = np.asarray(points, dtype=float)
+        Z = self.at(float(t))
+        if self.ctx.n == 2:
+            return inside_polygons(slice_polygons(Z, (0, 1)), points)
+        return np.array([hz_contains(Z, p) for p in points], dtype=bool)
+
     def sizes(self) -> tuple[int, int, int]:
         return self.set.sizes()
 
-    def fraction(self, grid_shape: Sequence[int]) -> float:
+    def fraction(self, grid_shape: Sequence[int] | None = None) -> float:
         """Share of a grid over the state box inside the set (one LP/MILP per point)."""
+        if grid_shape is None:
+            raise ValueError("an hz set has no grid of its own: give grid_shape")
         lo, hi = self.ctx.state_box.box
         axes = [np.linspace(a, b, int(m)) for a, b, m in zip(lo, hi, grid_shape, strict=True)]
         points = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, len(lo))
         inside = sum(hz_contains(self.set, p) for p in points)
         return inside / len(points)
+
+    def report(self) -> Report:
+        n_gc, n_gb, n_c = (int(n) for n in self.sizes())
+        return Report({"n_gc": n_gc, "n_gb": n_gb, "n_c": n_c},
+                      (f"size: {n_gc} continuous generators, {n_gb} binary generators,"
+                       f" {n_c} constraints",), (), f"{n_gc} gc / {n_gb} gb / {n_c} c")
+
+    def grid_view(self, t: float = 0.0) -> None:
+        return None  # a hybrid zonotope has no grid
+
+    def plane(self, t: float, dims: tuple[int, int], fixed: Mapping[int, float]) -> Polygons:
+        return Polygons(tuple(slice_polygons(self.at(float(t)), dims, fixed)))
+
+    def time_samples(self) -> np.ndarray:
+        return np.arange(self.ctx.steps + 1) * float(self.ctx.system.dt)
 
     def save(self, path: str) -> None:
         np.savez(path, **self.set.dense())
