@@ -6,7 +6,8 @@
 
 Stages: `parsed` (logic level, straight from the AST), `lowered` (after the
 pass pipeline; types under the ideal backend, where every op is exact) and
-`checked` (types under the chosen backend: what `.ir` holds).
+`checked` (after the backend's own rewrites, types under the chosen backend:
+what `.ir` holds).
 """
 
 from __future__ import annotations
@@ -89,7 +90,9 @@ def compile_spec(source: str | SpecFile, backend: str = "hj", spec: str | None =
     logic = spec_file.logic or impl.default_logic
     parsed = build_program(spec_file, backend, logic, spec)
     lowered = run_pipeline(parsed, passes or default_pipeline(logic), verify_each)
-    checked, verdicts = check(lowered, typing_context(impl, opts, spec_file.system), allow_over)
+    rewrites = impl.passes(opts)  # the backend's own (hz: G (C U T) as one chain)
+    realized = run_pipeline(lowered, rewrites, verify_each) if rewrites else lowered
+    checked, verdicts = check(realized, typing_context(impl, opts, spec_file.system), allow_over)
     problem = impl.system_problem(spec_file.system)
     if problem is not None:
         error = CompileError(problem.message, problem.span, hint=problem.hint)

@@ -122,6 +122,11 @@ class Backend(Protocol):
     def tubes(self, options: Mapping[str, Any]) -> bool:
         """Whether temporal ops produce tubes (False: one set over a fresh horizon)."""
 
+    def passes(self, options: Mapping[str, Any]) -> str:
+        """The backend's own rewrites (a pipeline string, "" for none), run after the
+        default pipeline and before the type check, so `pyspect ir --stage checked` shows
+        what the runtime realizes."""
+
     def system_problem(self, system: System | None) -> SystemProblem | None:
         """Why this backend cannot handle `system` at all, or None."""
 

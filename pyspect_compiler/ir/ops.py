@@ -173,6 +173,9 @@ OPS: dict[str, OpDef] = {o.name: o for o in (
     _op("always_d", "set", ("constraint",), R.invariant, domain="discrete",
         lowers=("tl.always", None), **_INVARIANT,
         doc="discrete time: stepwise always over the horizon"),
+    _op("always_until_d", "set", ("target", "constraint"), R.chain, domain="discrete",
+        temporal=True, dynamic=True, fresh_horizon=R.longer_g,
+        doc="discrete time: G (constraint U target) for static operands, as one Pre chain"),
 )}
 
 

@@ -118,3 +118,13 @@ def more_time(attrs: dict) -> Approx:
 def longer_g(attrs: dict) -> Approx:
     return U  # a fresh horizon makes G longer, hence stronger
 
+
+def chain(ops, attrs, ctx):
+    """always_until_d(T, C) = G (C U T) built as one Pre chain: an exact identity when T and
+    C are static (the pass that makes it checks that), so it has their join's direction."""
+    temporal = [o.name for o in ops if o.temporal]
+    if temporal:
+        return X, (f"always_until_d needs static operands; {', '.join(temporal)} is temporal"
+                   " (write always_d of until_d instead)")
+    return join(*[o.approx for o in ops]), ("G (C U T) with static T and C, as one Pre chain:"
+                                            " an exact identity, the join of T and C")

@@ -17,7 +17,16 @@ from ..ir.core import Program
 from ..ir.typing import IDEAL
 from ..ir.verifier import verify
 from ..utils import gc_paused
-from . import cse, dce, desugar, lower_logic, lower_predicates, nnf, simplify  # noqa: F401
+from . import (  # noqa: F401
+    cse,
+    dce,
+    desugar,
+    fuse_chain,
+    lower_logic,
+    lower_predicates,
+    nnf,
+    simplify,
+)
 from .base import FUSED, REGISTRY, Pass, register
 
 DEFAULT_PIPELINE = "nnf,desugar,simplify,lower-logic,lower-predicates,cse,dce"

@@ -37,6 +37,9 @@ class HJBackend:
     def tubes(self, options: Mapping[str, Any]) -> bool:
         return True
 
+    def passes(self, options: Mapping[str, Any]) -> str:
+        return ""
+
     def system_problem(self, system: System | None) -> SystemProblem | None:
         """Dynamics HJ cannot solve (discrete time, no closed-form optimal input), or None.
 

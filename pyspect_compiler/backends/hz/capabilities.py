@@ -35,7 +35,7 @@ REGISTRY = Registry(
                   " use the hj backend, or logic ltl"),
     rules={**realize(EXACT, "box", "halfspace", "universe", "empty", "complement", "intersect",
                      "union"),
-           **realize(_stepping, "pre", "until_d", "always_d")})
+           **realize(_stepping, "pre", "until_d", "always_d", "always_until_d")})
 
 
 class HZBackend:
@@ -49,6 +49,10 @@ class HZBackend:
     def tubes(self, options: Mapping[str, Any]) -> bool:
         value = options.get("tubes", True)
         return value if isinstance(value, bool) else str(value).lower() == "true"
+
+    def passes(self, options: Mapping[str, Any]) -> str:
+        """G (C U T) as one Pre chain: an identity of tubes, so not with `tubes = false`."""
+        return "fuse-always-until,dce" if self.tubes(options) else ""
 
     def system_problem(self, system: System | None) -> SystemProblem | None:
         if system is None:

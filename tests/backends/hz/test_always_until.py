@@ -1,9 +1,9 @@
 """G (C U T) with static C and T: the fused Pre chain equals the unfused construction.
 
-always_d over an until tube of static operands builds S_N = T, S_k = Pre(S_{k+1}; C ∪ T)
-instead of intersecting every until set (with its whole chain) with Pre of the next.
-The unfused reference is always_d over a copy of the same until tube that has no
-origin, so it takes the general path.
+always_until_d(T, C) (the op that the pass fuse-always-until makes of always_d over
+until_d of static operands) builds S_N = T, S_k = Pre(S_{k+1}; C ∪ T) instead of
+intersecting every until set (with its whole chain) with Pre of the next. The unfused
+reference is always_d over the until tube: the general path.
 """
 
 from __future__ import annotations
@@ -35,9 +35,8 @@ def _fused_and_unfused(name: str, steps: int = SHORT):
     system = double_integrator()
     ctx = rt.HZContext(system, horizon=steps * system.dt)
     T, C, center = _case(ctx, name)
-    until = rt.until_d(ctx, T, C)
-    fused = rt.always_d(ctx, until)
-    unfused = rt.always_d(ctx, rt.Tube(until.sets))     # same sets, no origin
+    fused = rt.always_until_d(ctx, T, C)
+    unfused = rt.always_d(ctx, rt.until_d(ctx, T, C))
     return ctx, fused, unfused, center
 
 
@@ -86,14 +85,15 @@ def test_fused_tube_elements_equal_unfused(name):
 
 
 def test_fused_chain_is_a_plain_pre_chain():
-    """G F p: 3 factors and 2 rows per step, no binaries, and the until tube is never built."""
+    """G F p: 3 factors and 2 rows per step, no binaries, and no until tube is built."""
     system = double_integrator()
     ctx = rt.HZContext(system, horizon=FULL * system.dt)
-    until = rt.until_d(ctx, rt.box(ctx, {"x": (-50, 50)}), rt.universe(ctx))
-    g = rt.always_d(ctx, until)
+    target = rt.box(ctx, {"x": (-50, 50)})
+    until = rt.until_d(ctx, target, rt.universe(ctx))
+    g = rt.always_until_d(ctx, target, rt.universe(ctx))
     assert g.sets[0].sizes() == (2 + 3 * FULL, 0, 2 * FULL)
-    assert g.sets[FULL] is until.origin.target
-    assert not until.is_built
+    assert g.sets[FULL] is target
+    assert not until.is_built  # an until tube that no one reads costs nothing
 
 
 def test_union_path_adds_one_binary_per_step():
@@ -106,8 +106,8 @@ def test_always_eventually_80_steps_against_exact_lp():
     """Some u_0..u_79 keeps z_0..z_79 in the box and puts z_80 in p: 0.5 % off its boundary."""
     system = double_integrator()
     ctx = rt.HZContext(system, horizon=FULL * system.dt)
-    res = rt.realize(ctx, lambda c: {"r": rt.always_d(
-        c, rt.until_d(c, rt.box(c, {"x": (-50, 50)}), rt.universe(c)))})["r"]
+    res = rt.realize(ctx, lambda c: {"r": rt.always_until_d(
+        c, rt.box(c, {"x": (-50, 50)}), rt.universe(c))})["r"]
     lo_box, hi_box = system.state_lo, system.state_hi
     p_lo, p_hi = np.array([-50.0, -10.0]), np.array([50.0, 10.0])
     Au, Az, rhs = stay_lp(system, FULL, lambda k: p_lo if k == FULL else lo_box,

@@ -10,9 +10,10 @@ from .context import HZContext, Tube
 from .policy import HZController, controller
 from .result import HZResult, realize
 from .sets import box, complement, empty, halfspace, intersect, union, universe
-from .temporal import always_d, pre, until_d
+from .temporal import always_d, always_until_d, pre, until_d
 from .zonotope import HybridZonotope
 
-__all__ = ["HZContext", "HZController", "HZResult", "HybridZonotope", "Tube", "always_d", "box",
+__all__ = ["HZContext", "HZController", "HZResult", "HybridZonotope", "Tube", "always_d",
+           "always_until_d", "box",
            "complement", "controller", "empty", "halfspace", "intersect", "pre", "realize", "union",
            "universe", "until_d"]

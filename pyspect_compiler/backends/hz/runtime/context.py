@@ -8,7 +8,6 @@ operand over a tube.
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass
 
 import numpy as np
 
@@ -18,28 +17,16 @@ from .zonotope import HybridZonotope, box_set
 REDUCTIONS = ("exact", "none", "under")
 
 
-@dataclass(frozen=True, eq=False)
-class UntilOrigin:
-    """Where a tube came from: until_d(T, C) with a static target T and constraint C.
-
-    always_d recognizes it: G (C U T) is then a plain Pre chain (temporal.py)."""
-
-    target: HybridZonotope
-    constraint: HybridZonotope
-
-
 class Tube:
     """Sat_k for k = 0..N; `sets[k]` is the set at step k (time k * dt).
 
     A tube may be built lazily: `build` is called once, on the first access to
-    `sets`, so an op that recognizes the tube's `origin` (and builds its own,
-    smaller equivalent) never pays for the tube itself.
+    `sets`, so a tube that no one reads costs nothing.
     """
 
     def __init__(self, sets: list[HybridZonotope] | None = None, *,
                  build: Callable[[], list[HybridZonotope]] | None = None,
-                 length: int | None = None, origin: UntilOrigin | None = None,
-                 lands_in: Value | None = None) -> None:
+                 length: int | None = None, lands_in: Value | None = None) -> None:
         if (sets is None) == (build is None):
             raise ValueError("a Tube needs either its sets or a build function")
         if sets is None and length is None:
@@ -47,7 +34,6 @@ class Tube:
         self._sets = sets
         self._build = build
         self._length = len(sets) if sets is not None else int(length)
-        self.origin = origin
         self.lands_in = lands_in    # pre (X T): the value whose next set a step enters (T)
 
     @property

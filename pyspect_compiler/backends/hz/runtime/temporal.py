@@ -14,14 +14,11 @@ dormant core has output 0 and trivially satisfiable rows, so the chain grows by
 O(|T_k| + |C_k| + n + m) per step and stays exact.
 
 G over an until tube would intersect each step's until set (which embeds the
-whole rest of its chain) with Pre of the next: O(N^2). When T and C are static
-(the until is final-forcing, DESIGN §5) the tube remembers its origin and
-always_d uses the exact identity
-    Sat_k(G (C U T)) = S_k,  S_N = T,  S_k = (C ∪ T) ∩ Pre(S_{k+1}):
-a trace with C or T at every step and T at N satisfies C U T from every step
-(take the first later T), and G (C U T) needs C or T at each step and, at N,
-Sat_N(C U T) = T. So G F p is the plain Pre chain of G with p only at the end.
-The until tube itself is built lazily, only if something else reads it.
+whole rest of its chain) with Pre of the next: O(N^2). For static T and C the
+pass fuse-always-until (passes/fuse_chain.py, which states the identity) turns
+`always_d(until_d(T, C))` into the op `always_until_d(T, C)`, realized here as
+S_N = T, S_k = Pre(S_{k+1}; C ∪ T). The until tube is built lazily, only when
+something reads it.
 """
 
 from __future__ import annotations
@@ -29,7 +26,7 @@ from __future__ import annotations
 import numpy as np
 
 from .assembly import Affine, Builder, add_switchable
-from .context import HZContext, Tube, UntilOrigin, Value, at_step
+from .context import HZContext, Tube, Value, at_step
 from .ops import union
 from .zonotope import Blocks, HybridZonotope, Vec, empty_set
 
@@ -97,8 +94,6 @@ def pre(ctx: HZContext, target: Value, strong: bool) -> Value:
 
 def always_d(ctx: HZContext, constraint: Value) -> Value:
     """G: Sat_N = C_N; Sat_k = C_k ∩ Pre(Sat_{k+1}) = Pre(Sat_{k+1}; C_k)."""
-    if isinstance(constraint, Tube) and constraint.origin is not None and ctx.tubes:
-        return _always_until(ctx, constraint.origin)
     N = ctx.steps
     sets: list[HybridZonotope] = [at_step(constraint, N)] * (N + 1)
     for k in range(N - 1, -1, -1):
@@ -106,14 +101,14 @@ def always_d(ctx: HZContext, constraint: Value) -> Value:
     return _finish(ctx, sets)
 
 
-def _always_until(ctx: HZContext, origin: UntilOrigin) -> Tube:
-    """G (C U T), static T and C: S_N = T, S_k = Pre(S_{k+1}; C ∪ T) (module docstring)."""
-    stay = _union_covering(ctx, origin.constraint, origin.target)
+def always_until_d(ctx: HZContext, target: HybridZonotope, constraint: HybridZonotope) -> Value:
+    """G (C U T), static T and C: S_N = T, S_k = Pre(S_{k+1}; C ∪ T) (fuse_chain.py)."""
+    stay = _union_covering(ctx, constraint, target)
     N = ctx.steps
-    sets: list[HybridZonotope] = [origin.target] * (N + 1)
+    sets: list[HybridZonotope] = [target] * (N + 1)
     for k in range(N - 1, -1, -1):
         sets[k] = pre_step(ctx, sets[k + 1], stay)
-    return Tube(sets)
+    return _finish(ctx, sets)
 
 
 def _union_covering(ctx: HZContext, C: HybridZonotope, T: HybridZonotope) -> HybridZonotope:
@@ -179,9 +174,7 @@ def until_d(ctx: HZContext, target: Value, constraint: Value) -> Value:
     """U: Sat_N = T_N; Sat_k = T_k ∪ (C_k ∩ Pre(Sat_{k+1}))."""
     if not ctx.tubes:
         return _until_sets(ctx, target, constraint)[0]
-    static = not isinstance(target, Tube) and not isinstance(constraint, Tube)
-    return Tube(build=lambda: _until_sets(ctx, target, constraint), length=ctx.steps + 1,
-                origin=UntilOrigin(target, constraint) if static else None)
+    return Tube(build=lambda: _until_sets(ctx, target, constraint), length=ctx.steps + 1)
 
 
 def _until_sets(ctx: HZContext, target: Value, constraint: Value) -> list[HybridZonotope]:
