@@ -48,8 +48,10 @@ def ours_gp(system, steps):
 
 def ours_gfp(system, steps, fused: bool = True):
     ctx = rt.HZContext(system, horizon=steps * system.dt)
-    until = rt.until_d(ctx, rt.box(ctx, {"x": (-50, 50)}), rt.universe(ctx))
-    return rt.always_d(ctx, until if fused else rt.Tube(until.sets)).sets[0]
+    p, universe = rt.box(ctx, {"x": (-50, 50)}), rt.universe(ctx)
+    if fused:  # what the pass fuse-always-until makes of G F p
+        return rt.always_until_d(ctx, p, universe).sets[0]
+    return rt.always_d(ctx, rt.until_d(ctx, p, universe)).sets[0]
 
 
 def zo_gfp(system, steps):

@@ -81,7 +81,7 @@ def _precheck_cases(ctx):
     box = rt.box(ctx, {"x": (-50, 50)})
     until = rt.until_d(ctx, box, rt.halfspace(ctx, {"v": 1.0}, 2.0))
     yield "G p", rt.always_d(ctx, box).sets[0]
-    yield "G F p", rt.always_d(ctx, rt.until_d(ctx, box, rt.universe(ctx))).sets[0]
+    yield "G F p", rt.always_until_d(ctx, box, rt.universe(ctx)).sets[0]  # the fused chain
     yield "q U p", until.sets[0]
     yield "halfspace", rt.halfspace(ctx, {"x": 1.0}, 50.0)
     yield "union", rt.union(ctx, box, rt.halfspace(ctx, {"x": 1.0, "v": 3.0}, 20.0))
