@@ -28,7 +28,7 @@ from ..backends.policy import NodeController
 from ..diagnostics import CompileError
 from ..ir.core import Program, Value
 
-KEEP_OPS = ("rci", "always_d")
+KEEP_OPS = ("rci", "always_d", "always_until_d")  # always_until_d: G (C U T), one tube
 REACH_OPS = ("reach", "until_d")
 NEXT_OPS = ("pre",)
 

@@ -19,9 +19,9 @@ def test_g_p_keeps_the_rci_tube():
 
 
 def test_g_f_p_keeps_only_the_outer_tube():
-    # final-forcing: staying in rci(reach(p)) forces F p, so the inner reach is not needed
+    # final-forcing: staying in the G (C U T) chain (always_until_d) forces F p: no inner reach
     m = build_machine(compile_spec("specs/double_integrator.spec", "hz").ir, "recur")
-    assert _kinds(m)[m.start] == ("keep", "%3") and m.nodes == ("%3",)
+    assert _kinds(m)[m.start] == ("keep", "%2") and m.nodes == ("%2",)  # always_until_d
 
 
 def test_until_hands_over_to_its_static_target():
