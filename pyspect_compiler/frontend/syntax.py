@@ -14,7 +14,6 @@ from lark import Lark, Tree
 from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput, UnexpectedToken
 
 from ..diagnostics import CompileError, Span
-from .fastparse import Bail, fast_parse
 from .inline import InlineAst, named_terminals
 
 # Terminals whose presence in the expected set identifies what the parser wanted.
@@ -62,7 +61,7 @@ def spec_parser() -> Lark:
 
 @cache
 def ast_parser() -> tuple[Lark, InlineAst]:
-    """The parser that builds the AST as it reduces (frontend/inline.py): the fast path."""
+    """The parser that builds the AST as it reduces (frontend/inline.py)."""
     callbacks = InlineAst(named_terminals(grammar_text()))
     return lalr(keep_all_tokens=True, transformer=callbacks), callbacks
 
@@ -76,14 +75,10 @@ def parse_tree(text: str, file: str, start: str = "start") -> Tree:
 
 
 def parse_ast(text: str, file: str, start: str = "start") -> object:
-    """What `to_ast(parse_tree(text, file, start), file, text)` returns, without the tree.
-
-    The hand-written parser (frontend/fastparse.py) answers what it is sure of;
-    anything else, every error included, goes through Lark."""
-    try:
-        return fast_parse(text, file, start)
-    except Bail:
-        return lark_parse_ast(text, file, start)
+    """What `to_ast(parse_tree(text, file, start), file, text)` returns, without the tree:
+    Lark's LALR parser of spec.lark with frontend/inline.py building the AST as it
+    reduces (one parser, whose tables are the grammar's)."""
+    return lark_parse_ast(text, file, start)
 
 
 def lark_parse_ast(text: str, file: str, start: str = "start") -> object:
