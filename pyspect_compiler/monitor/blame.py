@@ -15,7 +15,7 @@ by the operator in force:
   U only, b failing up to the horizon; it is decided when a's failure at k' and
   every failure of b on k..k' are. The earliest witness: a's failure if it comes
   last (or ties), else the `U` itself (also `F b = true U b`: leaving the box);
-- `a W b`: as U without the horizon witness; `a R b`: `b W (a & b)`;
+- `a W b`: as U, where the horizon witness never wins; `a R b`: `b W (a & b)`;
 - `X a`: a at k + 1, or the `X` itself at k when k is the last sample or outside
   the box; the weak next (of `!X`) likewise, but it cannot fail at the end.
 
@@ -103,30 +103,30 @@ def explain_always(b: Blame, node: Node) -> Explained:
     return (best // (k + 1)).astype(INDEX), np.take_along_axis(who, where, axis=1)
 
 
-def explain_until(b: Blame, node: Node, to_horizon: bool = True) -> Explained:
+def explain_until(b: Blame, node: Node) -> Explained:
+    """`a U b` and `a W b` alike (see until_witness)."""
     hold, target = (b.failing(child) for child in node.children)
-    return until_witness(hold, target, to_horizon)
-
-
-def explain_weak_until(b: Blame, node: Node) -> Explained:
-    return explain_until(b, node, to_horizon=False)
+    return until_witness(hold, target)
 
 
 def explain_release(b: Blame, node: Node) -> Explained:
     a, c = (b.failing(child) for child in node.children)
     both = conjoin(a, c)
-    return until_witness(c, (a[0] | c[0], *both), to_horizon=False)   # b W (a & b)
+    return until_witness(c, (a[0] | c[0], *both))   # b W (a & b)
 
 
-def until_witness(hold, target, to_horizon: bool) -> Explained:
+def until_witness(hold, target) -> Explained:
     """The earliest decided witness of a failing `hold U target` (see the module doc),
-    by a backward pass over the samples; hold, target = (fails, when, who)."""
+    by a backward pass over the samples; hold, target = (fails, when, who).
+
+    The same pass serves W: the horizon witness (decided at K - 1, the latest any
+    failure is decided) only wins where no sample of hold fails, where W holds."""
     # Sample-major copies: each step of the pass reads contiguous rows.
     hold_fails, hold_when, hold_who = (np.ascontiguousarray(a.T) for a in hold)
     target_fails, target_when = (np.ascontiguousarray(a.T) for a in target[:2])
     k, n = hold_when.shape
     when, who = np.empty((k, n), dtype=INDEX), np.empty((k, n), dtype=INDEX)
-    later_t = np.full(n, k - 1 if to_horizon else NEVER, dtype=INDEX)  # the horizon witness
+    later_t = np.full(n, k - 1, dtype=INDEX)  # the horizon witness
     later_w = np.full(n, SELF, dtype=INDEX)
     for i in range(k - 1, -1, -1):
         here_t = np.where(hold_fails[i], hold_when[i], NEVER)
@@ -152,7 +152,7 @@ def explain_next(b: Blame, node: Node) -> Explained:
 
 
 RULES = {"and": explain_and, "or": explain_or, "G": explain_always, "U": explain_until,
-         "W": explain_weak_until, "R": explain_release, "X": explain_next, "WX": explain_next}
+         "W": explain_until, "R": explain_release, "X": explain_next, "WX": explain_next}
 
 
 def first_failure(ev: Evaluation, root: Node,

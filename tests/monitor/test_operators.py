@@ -77,6 +77,8 @@ CASES = [
     ("p U X q", "- - q", (1, "p U X q")),       # ... until q fails at 1
     ("p U X q", "- q -", True),
     ("G F p", "- - -", (2, "F p")),
+    ("G (F q | X p)", "- - - -", (3, "F q")),   # decided at 3 from every sample: the first
+    ("(p & X X q) U q", "p q - -", (2, "q")),   # only p's failure at 0 is a witness: q came at 1
     ("G (p | X X q)", "p - - -", (3, "q")),     # at 1: !p, and q fails at 3
     # !: dualities with the box as universe, not the Boolean complement of traces
     ("!G p", "p - p", True),
