@@ -43,7 +43,7 @@ from ..diagnostics import CompileError, Span
 from ..frontend import ast as A
 from .blame import first_failure
 from .evaluate import Evaluation
-from .trace import make_trace
+from .trace import Trace, make_trace
 from .tree import Label, read
 
 __all__ = ["Verdict", "monitor", "monitor_batch"]
@@ -63,18 +63,19 @@ SATISFIED = Verdict(True, None, None, None)
 def monitor(spec_file: A.SpecFile, spec: str, times: np.ndarray,
             states: np.ndarray) -> Verdict:
     """The verdict of one trajectory: `times` (K,), `states` (K, n_states) in declaration order."""
-    states = np.asarray(states, dtype=float)
-    if states.ndim != 2:
-        raise ValueError(f"states must have shape (K, n) for one trajectory, got {states.shape} "
-                         "(use monitor_batch for (N, K, n))")
-    return monitor_batch(spec_file, spec, times, states[None])[0]
+    decl = find_spec(spec_file, spec)
+    return judge(spec_file, decl, make_trace(spec_file, times, states, batch=False))[0]
 
 
 def monitor_batch(spec_file: A.SpecFile, spec: str, times: np.ndarray,
                   states: np.ndarray) -> list[Verdict]:
     """The verdicts of N trajectories on one time axis: `times` (K,), `states` (N, K, n)."""
-    root = read(find_spec(spec_file, spec).body)
-    trace = make_trace(spec_file, times, states)
+    decl = find_spec(spec_file, spec)
+    return judge(spec_file, decl, make_trace(spec_file, times, states))
+
+
+def judge(spec_file: A.SpecFile, decl: A.SpecDecl, trace: Trace) -> list[Verdict]:
+    root = read(decl.body)
     ev = Evaluation(trace, {p.name: p.body for p in spec_file.props})
     satisfied = ev(root)[:, 0]
     failing = np.flatnonzero(~satisfied)

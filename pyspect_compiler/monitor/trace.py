@@ -53,16 +53,22 @@ def system_of(spec_file: A.SpecFile) -> A.System:
     return spec_file.system
 
 
-def make_trace(spec_file: A.SpecFile, times: np.ndarray, states: np.ndarray) -> Trace:
-    """The checked Trace of `states` (N, K, n) sampled at `times` (K,); ValueError if misshapen."""
+def make_trace(spec_file: A.SpecFile, times: np.ndarray, states: np.ndarray,
+               batch: bool = True) -> Trace:
+    """The checked Trace of `states` (N, K, n), or of one trajectory (K, n) if not batch,
+    sampled at `times` (K,); ValueError if misshapen."""
     system = system_of(spec_file)
     times = check_times(times, spec_file.horizon)
     states = np.asarray(states, dtype=float)
-    n = len(system.states)
+    n, k = len(system.states), times.shape[0]
     names = ", ".join(v.name for v in system.states)
-    if states.ndim != 3 or states.shape[1:] != (times.shape[0], n):
-        raise ValueError(f"states must have shape (N, K, n) = (N, {times.shape[0]}, {n}) "
-                         f"(K samples of the states {names}), got {states.shape}")
+    if states.ndim != (3 if batch else 2) or states.shape[-2:] != (k, n):
+        expected = f"(N, K, n) = (N, {k}, {n})" if batch else f"(K, n) = ({k}, {n})"
+        other = {(True, 2): " (use monitor for one trajectory)",
+                 (False, 3): " (use monitor_batch for (N, K, n))"}.get((batch, states.ndim), "")
+        raise ValueError(f"states must have shape {expected} (K = len(times) samples of the "
+                         f"states {names}), got {states.shape}{other}")
+    states = states if batch else states[None]
     values = states.copy()
     in_box = np.ones(states.shape[:2], dtype=bool)
     for i, var in enumerate(system.states):

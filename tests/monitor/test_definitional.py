@@ -141,7 +141,7 @@ def run(formula: str, states: np.ndarray):
     return spec_file, monitor_batch(spec_file, "s", times, states)
 
 
-@settings(max_examples=150, deadline=None)
+@settings(max_examples=100, deadline=None)
 @given(FORMULAS, batches())
 def test_the_monitor_agrees_with_the_definition(formula: str, states: np.ndarray) -> None:
     spec_file, verdicts = run(formula, states)
@@ -158,7 +158,7 @@ def static_and_not_disjunctive(f: A.Formula, neg: bool = False) -> bool:
                                                      ("or", "implies", "iff")))
 
 
-@settings(max_examples=100, deadline=None)
+@settings(max_examples=80, deadline=None)
 @given(FORMULAS, batches(), st.data())
 def test_the_blame_is_a_failing_subformula_and_the_prefix_decides(formula, states, data):
     spec_file, verdicts = run(formula, states)

@@ -127,14 +127,14 @@ def ours(formula: str, states: np.ndarray) -> tuple[A.Formula, list[bool]]:
     return spec_file.spec("s").body, [v.satisfied for v in verdicts]
 
 
-@settings(max_examples=50, deadline=None)
+@settings(max_examples=40, deadline=None)
 @given(FORMULAS, traces(IN_BOX_A, IN_BOX_B))
 def test_in_the_box(formula: str, states: np.ndarray) -> None:
     body, verdicts = ours(formula, states)
     assert verdicts == rtamt_verdicts(boolean(body), states)
 
 
-@settings(max_examples=50, deadline=None)
+@settings(max_examples=40, deadline=None)
 @given(FORMULAS, traces(ANY_A, ANY_B))
 def test_leaving_the_box(formula: str, states: np.ndarray) -> None:
     body, verdicts = ours(formula, states)

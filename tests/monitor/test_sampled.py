@@ -106,10 +106,10 @@ def test_an_unknown_spec_is_a_compile_error_listing_the_specs() -> None:
 
 
 @pytest.mark.parametrize(("states", "message"), [
-    (np.zeros((21, 3)), r"states must have shape \(N, K, n\) = \(N, 21, 2\) \(K samples of "
-                        r"the states x, th\), got \(1, 21, 3\)"),
-    (np.zeros((20, 2)), r"= \(N, 21, 2\) .*got \(1, 20, 2\)"),
-    (np.zeros((2, 21, 2)), r"states must have shape \(K, n\) for one trajectory, got "
+    (np.zeros((21, 3)), r"states must have shape \(K, n\) = \(21, 2\) \(K = len\(times\) "
+                        r"samples of the states x, th\), got \(21, 3\)"),
+    (np.zeros((20, 2)), r"= \(21, 2\) .*got \(20, 2\)"),
+    (np.zeros((2, 21, 2)), r"states must have shape \(K, n\) = \(21, 2\) .*, got "
                            r"\(2, 21, 2\) \(use monitor_batch for \(N, K, n\)\)"),
 ])
 def test_misshapen_states_are_a_value_error(states: np.ndarray, message: str) -> None:
@@ -118,8 +118,11 @@ def test_misshapen_states_are_a_value_error(states: np.ndarray, message: str) ->
 
 
 def test_a_batch_needs_three_dimensions() -> None:
-    with pytest.raises(ValueError, match=r"got \(21, 2\)"):
+    with pytest.raises(ValueError, match=r"shape \(N, K, n\) = \(N, 21, 2\) .*got \(21, 2\) "
+                                         r"\(use monitor for one trajectory\)"):
         monitor_batch(CAR, "follow", T, car(2 * T))
+    with pytest.raises(ValueError, match=r"shape \(N, K, n\) = \(N, 21, 2\) .*got \(1, 20, 2\)"):
+        monitor_batch(CAR, "follow", T, np.zeros((1, 20, 2)))
 
 
 @pytest.mark.parametrize(("times", "message"), [
