@@ -12,6 +12,7 @@ from scipy.optimize import linprog
 
 from pyspect_compiler.backends.hz import runtime as rt
 from pyspect_compiler.backends.hz.runtime import policy
+from pyspect_compiler.backends.hz.runtime.inner import inner_polytope, inside_polytope
 from pyspect_compiler.backends.hz.runtime.policy import SteeringError
 from pyspect_compiler.backends.policy import NodeController
 from pyspect_compiler.compiler import compile_spec
@@ -235,3 +236,29 @@ def test_a_state_within_the_margin_is_still_steered(controllers, monkeypatch):
     u = ctl.steer(node, 0.0, z)
     assert u[0, 0] == pytest.approx(_first_input_range("safe", z[0], -1.0), abs=1e-6)
     assert ctl.inside(node, DT, ctl.step(0.0, z, u, np.zeros((1, 0)), DT))[0]
+
+
+def test_inner_polytope_lies_inside_the_set(realized):
+    """The u = 0 certificate (inner.py): every point of the polygon is in S_1 by the exact LP."""
+    node, res = realized["safe"]
+    S1 = res.value.sets[1]
+    polytope = inner_polytope(S1, policy.SHRINK, (BOX_HI - BOX_LO) / 2, batch=256)
+    assert polytope is not None
+    z = np.random.default_rng(3).uniform(BOX_LO, BOX_HI, size=(300, 2))
+    certified = inside_polytope(polytope, z)
+    oracle = _oracle("safe", 1)
+    truth = np.array([lp_feasible(*oracle, p) for p in z])
+    assert np.all(truth[certified])
+    assert certified.sum() >= 0.9 * truth.sum()       # 96 directions: a tight polygon
+
+
+def test_large_batches_coast_without_a_solve_and_get_the_same_inputs(controllers, monkeypatch):
+    node, ctl = controllers["recur"]
+    z = _inside_states("recur", 40, seed=4)
+    assert len(z) >= policy.MIN_BATCH
+    fast = ctl.steer(node, 0.0, z)
+    S = ctl._next_set(node, 0)
+    assert ("inner_polytope", policy.SHRINK, 24) in S.cache     # the certificate was used
+    monkeypatch.setattr(policy, "MIN_BATCH", 10 ** 9)
+    np.testing.assert_allclose(ctl.steer(node, 0.0, z), fast, atol=1e-9)
+    assert np.sum(fast == 0) > 0

@@ -35,10 +35,12 @@ import numpy as np
 
 from ...policy import Admissible
 from .context import HZContext, Tube, Value, at_step
+from .inner import inner_polytope, inside_polytope
 from .pinned import PinnedImage, distance, membership, within
 from .result import HZResult
 
 SHRINK = 1e-9
+MIN_BATCH = 32      # states per steer call from which the inner polytope pays (inner.py)
 
 
 class SteeringError(ValueError):
@@ -129,7 +131,10 @@ class HZController:
             return u
         m = len(self.input_names)
         drift = self._drift(z[rows])
-        y, ok = self._steering_problem(node, k, SHRINK).solve(drift, np.ones(2 * m))
+        coast = self._needs_no_input(node, k, drift)
+        y, ok = np.zeros((len(drift), 2 * m)), coast.copy()
+        y[~coast], ok[~coast] = self._steering_problem(node, k, SHRINK).solve(drift[~coast],
+                                                                               np.ones(2 * m))
         near = ~ok                              # within the margin of the boundary: exact
         if near.any():
             y[near], ok[near] = self._steering_problem(node, k).solve(drift[near], np.ones(2 * m))
@@ -186,6 +191,19 @@ class HZController:
     def _drift(self, z: np.ndarray) -> np.ndarray:
         """A z + c: where the state goes with u = 0."""
         return z @ self.ctx.A.T + self.ctx.c_sys
+
+    def _needs_no_input(self, node: str, k: int, drift: np.ndarray) -> np.ndarray:
+        """(N,) bool: the drift is certified inside the shrunk S_{k+1} (inner.py), so u = 0.
+
+        Only for a batch large enough to pay for the inner polytope, and when u = 0 is
+        in the input box (otherwise it is not the least-norm input)."""
+        none = np.zeros(len(drift), dtype=bool)
+        if len(drift) < MIN_BATCH or np.any(self.u_lo > 0) or np.any(self.u_hi < 0):
+            return none
+        S = self._next_set(node, k)
+        lo, hi = self.ctx.state_box.box
+        polytope = inner_polytope(S, SHRINK, (hi - lo) / 2, len(drift))
+        return none if polytope is None else inside_polytope(polytope, drift)
 
     def _steering_problem(self, node: str, k: int, shrink: float = 0.0) -> PinnedImage:
         """G ξ - B u+ + B u- = A z + c - c_S over S_{k+1}, with u = u+ - u- and ‖u‖₁ = Σ u±.
