@@ -24,8 +24,10 @@ from .frontend.overrides import apply_overrides, backend_options
 from .ir.build import build_program
 from .ir.checker import Verdict, check
 from .ir.core import Program, Value
+from .ir.hashes import HashContext, hash_context, value_hashes
 from .ir.printer import format_program
 from .ir.types import SetType
+from .options import SCHEMA
 from .passes import default_pipeline, run_pipeline
 
 STAGES = ("parsed", "lowered", "checked")
@@ -40,13 +42,29 @@ class Compiled:
     stages: Mapping[str, Program]
     verdicts: Mapping[str, Verdict] = field(default_factory=dict)
     allow_over: bool = False
+    # the loaded program and its context per run() request: a second run() reuses them
+    kept: dict = field(default_factory=dict, compare=False, repr=False)
 
     @property
     def ir(self) -> Program:
         return self.stages["checked"]
 
-    def text(self, stage: str = "checked") -> str:
-        return format_program(self.stages[stage])
+    def text(self, stage: str = "checked", hashes: bool = False) -> str:
+        """The IR at `stage`; `hashes` ends each instruction with its content hash."""
+        program = self.stages[stage]
+        return format_program(program, value_hashes(program, self.hash_context)
+                              if hashes else None)
+
+    @property
+    def hash_context(self) -> HashContext:
+        static = tuple(k for k, s in SCHEMA[self.backend].items() if s.static)
+        return hash_context(self.backend, self.options, static, self.spec_file.system,
+                            self.spec_file.horizon)
+
+    @property
+    def hashes(self) -> dict[Value, str]:
+        """Every checked value -> its content hash (ir/hashes.py): what online updates key on."""
+        return value_hashes(self.ir, self.hash_context)
 
     @property
     def roots(self) -> dict[str, tuple[Value, SetType]]:
@@ -70,7 +88,7 @@ class Compiled:
             return other.run(specs=specs)
         from .backends.execute import run_compiled
 
-        return run_compiled(self, specs)
+        return run_compiled(self, specs, kept=self.kept)
 
 
 def compile_spec(source: str | SpecFile, backend: str = "hj", spec: str | None = None,

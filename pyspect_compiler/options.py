@@ -34,21 +34,24 @@ class OptionSpec:
     choices: tuple[str, ...] = ()
     minimum: float | None = None
     doc: str = ""
+    static: bool = False  # it changes how static sets are represented too, not only solves
 
 
 DEFAULT_GRID_POINTS = 41
 
 SCHEMA: dict[str, dict[str, OptionSpec]] = {
     "hj": {
-        "grid": OptionSpec("int_list", None, minimum=3,
+        "grid": OptionSpec("int_list", None, minimum=3, static=True,
                            doc=f"grid points per state (default {DEFAULT_GRID_POINTS} each)"),
         "accuracy": OptionSpec("choice", "weno5", ("first", "eno2", "weno3", "weno5"),
                                doc="spatial derivative scheme"),
         "integrator": OptionSpec("choice", "rk3", ("rk1", "rk2", "rk3"),
                                  doc="TVD Runge-Kutta order in time"),
-        "time_samples": OptionSpec("int", 41, minimum=2, doc="samples of a tube over the horizon"),
+        "time_samples": OptionSpec("int", 41, minimum=2, static=True,
+                                   doc="samples of a tube over the horizon"),
         "cfl": OptionSpec("float", 0.75, minimum=0.0, doc="CFL number of the time step"),
-        "dtype": OptionSpec("choice", "float32", ("float32", "float64"), doc="array precision"),
+        "dtype": OptionSpec("choice", "float32", ("float32", "float64"), static=True,
+                            doc="array precision"),
     },
     "hz": {
         "dt": OptionSpec("float", 0.5, minimum=0.0, doc="time step of the discretization (s)"),

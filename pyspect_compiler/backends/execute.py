@@ -80,17 +80,32 @@ class Realized:
 
 
 def run_compiled(compiled: Any, specs: Sequence[str] | None = None,
-                 progress: Callable[[int, int, int], None] | None = None) -> Realized:
+                 progress: Callable[[int, int, int], None] | None = None,
+                 kept: dict | None = None) -> Realized:
     """Generate the module, load it, realize it; spec name -> backend result.
 
     `progress(solve, done, total)` hears from long hj solves (see HJContext).
+    `kept` (the compiled object's own dict) keeps the loaded module and its context per
+    (specs, progress): a second call neither re-executes the module nor retraces, and the
+    context keeps its compiled XLA program (hj's realize).
     """
     start = time.perf_counter()
-    source = emit(compiled, specs)
-    emitted = time.perf_counter()
-    module = load_module(source, f"pyspect_{compiled.backend}_program")  # imports the runtime
+    key = (tuple(specs or ()), progress)
+    entry = None if kept is None else kept.get(key)
+    if entry is None:
+        source = emit(compiled, specs)
+        emitted = time.perf_counter()
+        module = load_module(source, f"pyspect_{compiled.backend}_program")  # imports the runtime
+        ctx = module.CONTEXT(progress)  # what module.realize() does, keeping ctx for its timings
+        entry = (source, module, ctx)
+        if kept is not None:
+            kept[key] = entry
+    else:
+        emitted = start
+    source, module, ctx = entry
     loaded = time.perf_counter()
-    ctx = module.CONTEXT(progress)  # what module.realize() does, keeping ctx for its timings
+    if hasattr(ctx, "xla_compile_s"):
+        ctx.xla_compile_s = 0.0  # stays 0 when the context's compiled program is reused
     results = module.rt.realize(ctx, module.program)
     done = time.perf_counter()
     xla = float(getattr(ctx, "xla_compile_s", 0.0))

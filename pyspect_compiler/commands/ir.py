@@ -33,6 +33,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                         help="comma-separated pipeline; passes: " + ",".join(REGISTRY))
     parser.add_argument("--set", dest="overrides", action="append", default=[], metavar="K=V",
                         help="override a backend option, e.g. --set hz.tubes=false")
+    parser.add_argument("--hashes", action="store_true",
+                        help="end each instruction with its content hash (text format)")
     parser.add_argument("--allow-over", action="store_true",
                         help="accept over-approximated roots (affects nothing printed here)")
     parser.set_defaults(func=run)
@@ -48,5 +50,5 @@ def run(args: argparse.Namespace) -> int:
     elif args.format == "dot":
         print(program_dot(program), end="")
     else:
-        print(compiled.text(args.stage), end="")
+        print(compiled.text(args.stage, hashes=args.hashes), end="")
     return 0

@@ -36,19 +36,25 @@ reads back to the same float. `//` starts a comment.
 
 from __future__ import annotations
 
+from collections.abc import Mapping
+
 from .attrs import FORMS, KINDS
-from .core import Instr, Program, SpecBlock
+from .core import Instr, Program, SpecBlock, Value
 from .ops import OPS
 
 
-def format_program(program: Program) -> str:
-    return "".join(format_block(b) for b in program.blocks)
+def format_program(program: Program, notes: Mapping[Value, str] | None = None) -> str:
+    """The textual IR; `notes` (value -> text) end its instructions' lines as `// text`
+    comments, which the parser ignores (`pyspect ir --hashes` prints content hashes so)."""
+    return "".join(format_block(b, notes) for b in program.blocks)
 
 
-def format_block(block: SpecBlock) -> str:
+def format_block(block: SpecBlock, notes: Mapping[Value, str] | None = None) -> str:
     width = max((len(str(i.result)) for i in block.instrs), default=0)
     lines = [f"spec @{block.name} logic={block.logic} backend={block.backend} {{"]
-    lines += [f"  {format_instr(i, width)}" for i in block.instrs]
+    for i in block.instrs:
+        note = (notes or {}).get(i.result)
+        lines.append(f"  {format_instr(i, width)}" + (f"  // {note}" if note else ""))
     lines += [f"  return {block.root}", "}"]
     return "\n".join(lines) + "\n"
 
