@@ -88,6 +88,10 @@ class Registry:
                     " (run the default pipeline, or add the missing pass to --passes)")
         return None
 
+    def reason_shown(self, op: str) -> str:
+        """What the checker says of an op the backend does not realize."""
+        return self.reason(op) or f"the {self.backend} backend has no rule for {op}"
+
     def capabilities(self, options: Mapping[str, Any]) -> dict[str, Direction]:
         """op name -> inherent direction or Unsupported, for every op of the table."""
         table: dict[str, Direction] = {}
@@ -97,8 +101,7 @@ class Registry:
                 d = rule.direction
                 table[op] = d if isinstance(d, Approx) else d(options)
             else:
-                table[op] = Unsupported(self.reason(op) or
-                                        f"the {self.backend} backend has no rule for {op}")
+                table[op] = Unsupported(self.reason_shown(op))
         return table
 
     def calls(self) -> dict[str, str]:

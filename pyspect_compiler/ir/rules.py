@@ -1,7 +1,8 @@
 """Transfer rules of the approximation type checker, one per kind of op.
 
 A transfer rule returns the direction the op's *construction* gives, from its
-operands' directions as it reads them, and the reason; the checker then joins
+operands' directions as it reads them, and the reason (its docstring says it
+in one line, for the generated table in docs/semantics.md); the checker then joins
 it with the backend's inherent direction for the op (docs/semantics.md, "Type
 rules"). The op table (ir/ops.py) names each op's rule.
 """
@@ -38,18 +39,22 @@ Rule = Callable[[tuple[Operand, ...], dict, RuleContext], tuple[Approx, str]]
 
 
 def leaf(ops, attrs, ctx):
+    """exact"""
     return E, "a predicate set is exact"
 
 
 def logic(ops, attrs, ctx):
+    """join of the operands (logic level: the formula's own meaning)"""
     return join(*[o.approx for o in ops]), "logic level: the formula's own meaning"
 
 
 def logic_not(ops, attrs, ctx):
+    """the operand's direction, flipped (logic level)"""
     return flip(ops[0].approx), "logic level: negation flips under/over"
 
 
 def complement(ops, attrs, ctx):
+    """static operand: its direction flipped; temporal operand: invalid (NNF removes it)"""
     (a,) = ops
     if a.temporal:
         return X, (f"complement of the temporal set {a.name} is not computable"
@@ -58,6 +63,7 @@ def complement(ops, attrs, ctx):
 
 
 def intersect(ops, attrs, ctx):
+    """join of the operands if at most one is temporal; over if two are (∃u(A∧B) ⊆ ∃uA ∩ ∃uB)"""
     temporal = [o.name for o in ops if o.temporal]
     if len(temporal) >= 2:
         return join(*[o.approx for o in ops], O), (
@@ -67,6 +73,7 @@ def intersect(ops, attrs, ctx):
 
 
 def union(ops, attrs, ctx):
+    """join of the operands; under when two are temporal and the system has a disturbance"""
     temporal = [o.name for o in ops if o.temporal]
     if len(temporal) >= 2 and ctx.disturbance:
         return join(*[o.approx for o in ops], U), (
@@ -76,6 +83,8 @@ def union(ops, attrs, ctx):
 
 
 def reach(ops, attrs, ctx):
+    """join of target and constraint; over when the constraint is temporal; under when the
+    target is temporal and the system has a disturbance"""
     target, constraint = ops
     approx = join(target.approx, constraint.approx)
     reasons = []
@@ -94,6 +103,7 @@ def reach(ops, attrs, ctx):
 
 
 def invariant(ops, attrs, ctx):
+    """the constraint's direction when it is static or final-forcing; over otherwise"""
     (c,) = ops
     if c.temporal and not c.final_forcing:
         return join(c.approx, O), (f"the constraint {c.name} is temporal and not final-forcing:"
@@ -103,25 +113,29 @@ def invariant(ops, attrs, ctx):
 
 
 def pre(ops, attrs, ctx):
+    """the target's direction"""
     return ops[0].approx, f"predecessor: the target's direction ({ops[0].approx})"
 
 
 def fresh_pre(attrs: dict) -> Approx:
+    """over for a strong next (it cannot be false at the last step), under for a weak one"""
     # A strong next over a fresh horizon cannot be false at the tube's last step: over.
     return O if attrs.get("strong", True) else U
 
 
 def more_time(attrs: dict) -> Approx:
+    """over (a fresh horizon gives F and U more time)"""
     return O  # a fresh horizon gives F and U more time than the tube leaves them
 
 
 def longer_g(attrs: dict) -> Approx:
+    """under (a fresh horizon makes G longer, hence stronger)"""
     return U  # a fresh horizon makes G longer, hence stronger
 
 
 def chain(ops, attrs, ctx):
-    """always_until_d(T, C) = G (C U T) built as one Pre chain: an exact identity when T and
-    C are static (the pass that makes it checks that), so it has their join's direction."""
+    """join of target and constraint, which must be static (G (C U T) as one Pre chain: an
+    exact identity)"""
     temporal = [o.name for o in ops if o.temporal]
     if temporal:
         return X, (f"always_until_d needs static operands; {', '.join(temporal)} is temporal"

@@ -21,7 +21,7 @@ REDUCTIONS = {"exact": EXACT, "none": EXACT, "under": UNDER}
 
 
 def _stepping(options: Mapping[str, Any]) -> Direction:
-    """pre, until_d, always_d: exact with exact (or no) reduction, under with `under`."""
+    """exact; under with `reduction = under`"""
     reduction = options.get("reduction", "exact")
     if reduction not in REDUCTIONS:
         raise CompileError(f"unknown hz reduction '{reduction}'",
