@@ -133,7 +133,7 @@ def unexpected_character(err: UnexpectedCharacters, text: str, file: str) -> Com
         return CompileError("unterminated string", span, hint='close the string with "')
     return CompileError(f"unexpected character {char!r}", span,
                         hint="identifiers are ASCII letters, digits and _; "
-                             "see DESIGN.md §3 for the operators")
+                             "see docs/language.md for the operators")
 
 
 def end_span(text: str, file: str) -> Span:
@@ -200,4 +200,4 @@ def hint_for(expected: set[str]) -> str:
         return "a system holds `state x in [lo, hi];`, `input u in [lo, hi];` and `x' = expr;`"
     if "SEMICOLON" in expected:
         return "every declaration ends with ';'"
-    return "see the language reference in DESIGN.md §3"
+    return "see the language reference in docs/language.md"

@@ -1,4 +1,4 @@
-"""The approximation algebra of DESIGN.md §5.
+"""The approximation algebra of docs/semantics.md ("Type rules").
 
 A computed set relates to the true satisfaction set as exact (=), under (⊆)
 or over (⊇); `invalid` means neither can be promised. A monotone op joins its

@@ -1,4 +1,4 @@
-"""The approximation type checker (DESIGN.md §5).
+"""The approximation type checker (docs/semantics.md, "Type rules").
 
 `check` re-types a lowered program under a backend's typing context (its
 inherent direction per op, whether the system has a disturbance, whether
@@ -95,7 +95,8 @@ def _rejection(program: Program, block: SpecBlock, reasons: dict[Value, str],
         notes.append(f"the root {block.root} must be exact or under to certify the spec")
         hint = "pass --allow-over to accept an over-approximation that does not certify the spec"
     else:
-        hint = "rewrite the spec (see DESIGN.md §5) or choose another backend"
+        hint = ("rewrite the spec (see docs/semantics.md, \"Type rules\")"
+                " or choose another backend")
     message = (f"spec `{block.name}` is rejected for {ctx.backend}:"
                f" {format_instr(origin)} is not a certificate")
     span = origin.span if origin.span.line else block.span

@@ -1,4 +1,6 @@
-"""The textual IR (DESIGN.md §4). `parser.parse_program` reads it back to an equal program.
+"""The textual IR, one line per instruction (the form is below; `pyspect ir` prints it).
+
+`parser.parse_program` reads it back to an equal program.
 
 A program (one spec file) prints as a sequence of spec blocks:
 

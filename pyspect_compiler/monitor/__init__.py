@@ -3,7 +3,7 @@
 It reads the resolved AST (pyspect_compiler.frontend), never the IR or a pass,
 so that a bug in NNF, lowering or a backend cannot hide in it too.
 
-Sampled finite-horizon semantics (DESIGN §4, docs/monitor.md). A trace is
+Sampled finite-horizon semantics (docs/semantics.md, "Semantics"; docs/monitor.md). A trace is
 z_0..z_{K-1} at times t_0 < ... < t_{K-1} = T (the horizon); a continuous-time
 trajectory is judged at its samples only. The state box B is the universe: every
 set lies in B (`true` is B, a predicate p is p ∩ B, a negated predicate the closed

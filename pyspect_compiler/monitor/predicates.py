@@ -1,6 +1,6 @@
 """Static predicates (state sets, possibly time-varying) on sampled traces.
 
-Sets are closed (DESIGN §4): `<` reads as `<=`, and a negated predicate is the
+Sets are closed (docs/semantics.md, "Semantics"): `<` reads as `<=`, and a negated predicate is the
 closure of its complement, so `!(x < 0)` is `x >= 0` and `p & !p` holds on the
 boundary of p. Negation is therefore carried down as a polarity to the
 comparisons (De Morgan over `&`, `|`, `->`, `<->`), never applied as a Boolean

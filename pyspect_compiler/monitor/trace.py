@@ -40,7 +40,7 @@ def bounds_axis(var: A.VarDecl) -> bool:
     """Whether leaving [lo, hi] on this axis leaves the universe.
 
     A periodic axis wraps around instead; an `open` axis (a window of an
-    unbounded axis, DESIGN §4) may be left. `open` is read with getattr because
+    unbounded axis, docs/semantics.md, "Semantics") may be left. `open` is read with getattr because
     the front end gains that field later; until then every axis has open=False.
     """
     return not var.periodic and not getattr(var, "open", False)

@@ -1,4 +1,4 @@
-"""Desugaring into U, G, X, &, | and negated predicates (DESIGN.md §4).
+"""Desugaring into U, G, X, &, | and negated predicates (docs/semantics.md, "Semantics").
 
     F a      = true U a
     a -> b   = nnf(!a) | b

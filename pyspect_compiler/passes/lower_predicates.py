@@ -1,4 +1,4 @@
-"""Predicate lowering: affine predicates to boxes and halfspaces (DESIGN.md §4).
+"""Predicate lowering: affine predicates to boxes and halfspaces (docs/semantics.md, "Semantics").
 
     x in [a, b]            box x=[a, b]
     e in [a, b]            e <= b and -e <= -a as halfspaces (e affine, not a lone state)

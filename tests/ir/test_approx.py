@@ -1,4 +1,4 @@
-"""The approximation algebra of DESIGN.md §5: join and flip."""
+"""The approximation algebra of docs/semantics.md ("Type rules"): join and flip."""
 
 import itertools
 

@@ -1,4 +1,4 @@
-"""One test per row of the table in DESIGN.md §5, on hand-written IR.
+"""One test per row of the table in docs/semantics.md, "Type rules", on hand-written IR.
 
 Each program is typed from scratch by the checker under a context: the
 backend's inherent direction per op, a disturbance flag, tubes.

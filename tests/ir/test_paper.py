@@ -1,4 +1,4 @@
-"""The paper's results and pyspect's mistakes (DESIGN.md §5), from spec text.
+"""The paper's results and pyspect's mistakes (docs/semantics.md, "Type rules"), from spec text.
 
 pyspect accepts `(F p) U q` and `G (p -> F q)` and rejects `F (p & q)`; we
 must get all of them right, each with its reason.

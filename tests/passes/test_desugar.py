@@ -1,4 +1,4 @@
-"""Desugaring into U, G, X, &, | (DESIGN.md §4), keeping NNF."""
+"""Desugaring into U, G, X, &, | (docs/semantics.md, "Semantics"), keeping NNF."""
 
 from .pass_helpers import S, T, lines, run
 

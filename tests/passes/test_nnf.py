@@ -1,4 +1,4 @@
-"""NNF: negation only on predicates, by the dualities of DESIGN.md §4."""
+"""NNF: negation only on predicates, by the dualities of docs/semantics.md, "Semantics"."""
 
 import pytest
 

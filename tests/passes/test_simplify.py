@@ -1,4 +1,4 @@
-"""Precision-preserving simplifications (DESIGN.md §4)."""
+"""Precision-preserving simplifications (docs/semantics.md, "Semantics")."""
 
 from .pass_helpers import S, T, lines, run
 

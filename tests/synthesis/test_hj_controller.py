@@ -1,6 +1,7 @@
 """The hj controller on `G p` of the double integrator (41x41): inputs and admissible sets.
 
-Ground truth (DESIGN §8): (x, v) can stay in |x| <= 50 iff |x + v|v|/2| <= 50;
+Ground truth (docs/semantics.md, "The paper's example"): (x, v) can stay in |x| <= 50
+iff |x + v|v|/2| <= 50;
 on the boundary with v > 0 the car must brake at full force.
 """
 

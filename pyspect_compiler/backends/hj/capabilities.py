@@ -1,4 +1,6 @@
-"""What the HJ (level-set) backend computes, and how exactly (DESIGN.md §5, §6).
+"""What the HJ (level-set) backend computes, and how exactly.
+
+The directions are in docs/semantics.md, "Type rules".
 
 Level sets on a grid: the set algebra is exact (complement -V, intersect max,
 union min); reach and rci are under-approximations (the paper's convention

@@ -1,4 +1,6 @@
-"""What the HZ (hybrid zonotope) backend computes, and how exactly (DESIGN.md §5, §6).
+"""What the HZ (hybrid zonotope) backend computes, and how exactly.
+
+The directions are in docs/semantics.md, "Type rules".
 
 Discrete time: pre, until_d and always_d are exact with exact (or no)
 reduction, under with `reduction = under`. The set algebra is exact. With

@@ -78,7 +78,8 @@ def test_reach_avoid_matches_hj_reachability():
 
 def test_always_eventually_p_matches_an_extended_grid_solve_with_the_box_as_constraint():
     """hj_reachability on a grid 6 cells wider than the box, with the box as an obstacle,
-    computes the semantics our solver gets from the box constraint (DESIGN.md section 4)."""
+    computes the semantics our solver gets from the box constraint (docs/semantics.md,
+    "The box is the universe")."""
     shape, margin = (61, 61), 6
     ctx = rt.HJContext(double_integrator(), HORIZON, shape, accuracy="weno5")
 
