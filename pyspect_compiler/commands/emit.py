@@ -8,10 +8,25 @@ import sys
 
 from ..backends.execute import emit
 from ..compiler import compile_spec
+from ..diagnostics import CompileError
 from ..frontend import parse_file
 from ..frontend.overrides import apply_overrides
 from ..options import BACKENDS
 from .common import add_spec_args
+
+
+def policy_code(compiled, specs: list[str] | None) -> str:
+    """The controller of the one spec emitted (emit --policy needs exactly one)."""
+    from ..synthesis.deploy import policy_source
+    from ..synthesis.modes import build_machine
+
+    names = specs or [b.name for b in compiled.ir.blocks]
+    if len(names) != 1:
+        raise CompileError(f"emit --policy emits the controller of one spec; this file has "
+                           f"{len(names)}", compiled.spec_file.span,
+                           hint=f"add --spec NAME (one of {', '.join(names)})")
+    states = tuple(s.name for s in compiled.spec_file.system.states)
+    return policy_source(build_machine(compiled.ir, names[0]), states)
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -24,6 +39,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument("--spec", action="append", metavar="NAME",
                         help="emit only this spec (repeatable); default: every spec")
     parser.add_argument("-o", "--output", metavar="PATH", help="write here instead of stdout")
+    parser.add_argument("--policy", action="store_true",
+                        help="also emit the spec's controller: control(t, z, mode) -> (u, mode)")
     parser.set_defaults(func=run)
 
 
@@ -31,6 +48,8 @@ def run(args: argparse.Namespace) -> int:
     spec_file = apply_overrides(parse_file(args.file), args.overrides)
     compiled = compile_spec(spec_file, args.backend, allow_over=args.allow_over)
     source = emit(compiled, args.spec)
+    if args.policy:
+        source += policy_code(compiled, args.spec)
     if args.output:
         pathlib.Path(args.output).write_text(source)
         print(f"wrote {args.output}", file=sys.stderr)

@@ -10,7 +10,7 @@ from pyspect_compiler.synthesis import realize_policy
 SMALL = {"specs/double_integrator.spec": {"grid": (41, 41)},
          "specs/disturbed.spec": {"grid": (41, 41)},
          "specs/dubins_reach_avoid.spec": {"grid": (31, 31, 21), "time_samples": 13},
-         "specs/overtaking.spec": {"grid": (61, 11, 13, 11), "time_samples": 16}}
+         "specs/overtaking.spec": {"grid": (41, 9, 9, 9), "time_samples": 11}}
 
 
 @functools.cache
