@@ -13,7 +13,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from ..frontend import ast as A
-from ..plot import _draw, _matplotlib, parse_slice
+from ..plot import _draw, _matplotlib, color_of, parse_slice
 from .simulate import Simulation
 
 MAX_DRAWN = 200
@@ -44,7 +44,7 @@ def plot_simulation(sim: Simulation, spec_file: A.SpecFile, root_result, backend
     pick = np.linspace(0, len(sim.z) - 1, min(MAX_DRAWN, len(sim.z))).astype(int)
     if len(states) == 2:
         dims, fixed = parse_slice(None, spec_file)
-        _draw(ax, backend, root_result, 0.0, dims, fixed)
+        _draw(ax, root_result.plane(0.0, dims, fixed), color_of(backend))
         title = f"{sim.spec}: {len(sim.z)} closed-loop trajectories over the set at t = 0"
     else:
         dims = (0, 1)
