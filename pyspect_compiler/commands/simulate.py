@@ -81,7 +81,7 @@ def run(args: argparse.Namespace) -> int:
         if args.save:
             sim.save(str(save_path(args.save, name, len(names) > 1)))
         if args.plot:
-            from ..synthesis.pictures import negated_props, plot_simulation
+            from .trajectory_plot import negated_props, plot_simulation
 
             spec = next(s for s in compiled.spec_file.specs if s.name == name)
             shown = (args.obstacles.split(",") if args.obstacles

@@ -14,7 +14,7 @@ import numpy as np
 
 from ..frontend import ast as A
 from ..plot import _draw, _matplotlib, color_of, parse_slice
-from .simulate import Simulation
+from ..synthesis import Simulation
 
 MAX_DRAWN = 200
 
