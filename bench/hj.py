@@ -1,29 +1,36 @@
 """HJ runtime vs hj_reachability on the paper's double integrator, side by side.
 
-    /work/venv/bin/python bench/hj.py [--sizes 91,181,361] [--repeats 5]
+    python bench/hj.py [--sizes 91,181,361] [--repeats 5] [--problems "G p,G F p"]
 
+(from the README's venv, with the bench extras: pip install -e '.[test,bench]').
 Same grid, spatial scheme, TVD-RK order, CFL number (0.75), horizon (40 s) and
-time samples (41) for both. Times are medians after a warm-up run (which
-compiles); the peer's warm-up uses a 0.4 s horizon (same compiled program).
-`agree` is the share of grid points whose sign matches the analytic set at
-t = 0: for G p, {|x| <= 50, |x + v|v|/2| <= 50}; for G F p, the box
-viability kernel {|x + v|v|/2| <= 100}, which is Sat_0(G F p) when
-trajectories must stay in the box (ours); the peer lets them leave the grid.
+time samples (41) for both. Each side is built once, as its users run it (our
+context and program; the peer's dynamics, settings and postprocessor), then
+called: `cold` is the first call (tracing and XLA compilation included, and
+for ours the context build), `warm` the median of the later calls. Every
+warm call runs under a compilation counter and the script stops if one traced
+or compiled anything. `agree` is the share of grid points whose sign matches
+the analytic set at t = 0: for G p, {|x| <= 50, |x + v|v|/2| <= 50}; for
+G F p, the box viability kernel {|x + v|v|/2| <= 100}, which is Sat_0(G F p)
+when trajectories must stay in the box (ours); the peer lets them leave the grid.
 """
 
 from __future__ import annotations
 
 import argparse
+import os
 import statistics
 import sys
 import time
 from pathlib import Path
 
+import jax
 import jax.numpy as jnp
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
+from bench.compiles import COUNTER  # noqa: E402
 from pyspect_compiler.backends.hj import runtime as rt  # noqa: E402
 from tests.backends.hj import oracle  # noqa: E402
 from tests.backends.hj.systems import double_integrator, stays_in_strip  # noqa: E402
@@ -32,44 +39,59 @@ HORIZON, SAMPLES = 40.0, 41
 
 
 def ours(problem: str, n: int, accuracy: str):
-    ctx = rt.HJContext(double_integrator(), HORIZON, (n, n), accuracy=accuracy,
-                       integrator=oracle.INTEGRATOR[accuracy], time_samples=SAMPLES)
-
+    """A builder returning our warm call (context and program made once)."""
     def program(c):
         p = rt.box(c, {"x": (-50.0, 50.0)})
         if problem == "G p":
             return {"phi": rt.rci(c, p)}
         return {"phi": rt.rci(c, rt.reach(c, p, rt.universe(c)))}
 
-    return lambda: rt.realize(ctx, program)["phi"].values
+    def build():
+        ctx = rt.HJContext(double_integrator(), HORIZON, (n, n), accuracy=accuracy,
+                           integrator=oracle.INTEGRATOR[accuracy], time_samples=SAMPLES)
+        return lambda: rt.realize(ctx, program)["phi"].values
+
+    return build
 
 
 def peer(problem: str, n: int, accuracy: str):
-    grid = oracle.grid((-100, -10), (100, 10), (n, n))
-    p = jnp.abs(grid.states[..., 0]) - 50
-
-    def run(horizon: float):
+    """A builder returning hj_reachability's warm call (solvers made once)."""
+    def build():
+        grid = oracle.grid((-100, -10), (100, 10), (n, n))
+        p = jnp.abs(grid.states[..., 0]) - 50
         if problem == "G p":
-            tube = oracle.solve_backward(grid, accuracy, horizon, SAMPLES, p,
+            stay = oracle.BackwardSolver(grid, accuracy, HORIZON, SAMPLES,
                                          lambda _, v: jnp.maximum(v, p))
-        else:
-            reach = oracle.solve_backward(grid, accuracy, horizon, SAMPLES, p,
-                                          lambda _, v: jnp.minimum(v, p))
-            tube = oracle.solve_backward(
-                grid, accuracy, horizon, SAMPLES, p,
-                lambda tau, v: jnp.maximum(v, oracle.interpolate_tube(reach, horizon, tau)))
-        return tube[0]
+            return lambda: np.asarray(stay(p)[0])
+        reach = oracle.BackwardSolver(grid, accuracy, HORIZON, SAMPLES,
+                                      lambda _, v: jnp.minimum(v, p))
 
-    return run
+        @jax.jit  # the second solve reads the first one's tube: one program, traced once
+        def recur(p):
+            tube = reach(p)
+            stay = oracle.BackwardSolver(
+                grid, accuracy, HORIZON, SAMPLES,
+                lambda tau, v: jnp.maximum(v, oracle.interpolate_tube(tube, HORIZON, tau)))
+            return stay(p)[0]
+
+        return lambda: np.asarray(recur(p))
+
+    return build
 
 
-def median_time(fn, repeats: int) -> tuple[float, np.ndarray]:
-    times, out = [], None
+def cold_and_warm(build, repeats: int, what: str) -> tuple[float, float, np.ndarray]:
+    """(first call incl. build and compilation, median warm call, the values)."""
+    start = time.perf_counter()
+    call = build()
+    out = np.asarray(call())
+    cold = time.perf_counter() - start
+    times = []
     for _ in range(repeats):
-        start = time.perf_counter()
-        out = np.asarray(fn())
-        times.append(time.perf_counter() - start)
-    return statistics.median(times), out
+        with COUNTER.forbidden(what):
+            start = time.perf_counter()
+            out = np.asarray(call())
+            times.append(time.perf_counter() - start)
+    return cold, statistics.median(times), out
 
 
 def agreement(values: np.ndarray, problem: str, n: int) -> float:
@@ -83,26 +105,30 @@ def main() -> None:
     parser.add_argument("--sizes", default="91,181,361")
     parser.add_argument("--repeats", type=int, default=5)
     parser.add_argument("--problems", default="G p,G F p")
+    parser.add_argument("--no-peer", action="store_true", help="time ours only")
     args = parser.parse_args()
-    cases = [(91, "first")] + [(int(s), "weno5") for s in args.sizes.split(",")]
-    cases = [c for c in cases if c[0] in {int(s) for s in args.sizes.split(",")}]
-    print(f"{'problem':8} {'grid':>9} {'scheme':6} {'compile_s':>9} {'ours_s':>8} {'peer_s':>8} "
-          f"{'ours/peer':>9} {'speedup':>7} {'agree_ours':>10} {'agree_peer':>10}")
+    sizes = [int(s) for s in args.sizes.split(",")]
+    cases = [(n, "first") for n in sizes] + [(n, "weno5") for n in sizes]
+    print(f"{'problem':8} {'grid':>9} {'scheme':6} {'ours_cold':>9} {'ours_warm':>9} "
+          f"{'peer_cold':>9} {'peer_warm':>9} {'speedup':>7} {'agree_ours':>10} "
+          f"{'agree_peer':>10}")
     for problem in args.problems.split(","):
         for n, accuracy in cases:
-            repeats = max(1, args.repeats * 91 * 91 // (n * n))
-            run_ours = ours(problem, n, accuracy)
-            start = time.perf_counter()
-            run_ours()
-            compile_s = time.perf_counter() - start
-            ours_s, ours_v = median_time(run_ours, repeats)
-            run_peer = peer(problem, n, accuracy)
-            run_peer(HORIZON / 100)  # compiles the same program as the timed runs
-            peer_s, peer_v = median_time(lambda: run_peer(HORIZON), repeats)  # noqa: B023
-            print(f"{problem:8} {f'{n}x{n}':>9} {accuracy:6} {compile_s:9.2f} {ours_s:8.3f} "
-                  f"{peer_s:8.3f} {ours_s / peer_s:9.3f} {peer_s / ours_s:6.1f}x "
-                  f"{agreement(ours_v, problem, n):10.4f} {agreement(peer_v, problem, n):10.4f}",
+            repeats = max(3, args.repeats * 91 * 91 // (n * n))
+            name = f"{problem} {n}x{n} {accuracy}"
+            o_cold, o_warm, o_v = cold_and_warm(ours(problem, n, accuracy), repeats, "ours " + name)
+            if args.no_peer:
+                p_cold = p_warm = float("nan")
+                p_v = np.full_like(o_v, np.nan)
+            else:
+                p_cold, p_warm, p_v = cold_and_warm(peer(problem, n, accuracy), repeats,
+                                                    "hj_reachability " + name)
+            print(f"{problem:8} {f'{n}x{n}':>9} {accuracy:6} {o_cold:9.3f} {o_warm:9.4f} "
+                  f"{p_cold:9.3f} {p_warm:9.4f} {p_warm / o_warm:6.1f}x "
+                  f"{agreement(o_v, problem, n):10.4f} {agreement(p_v, problem, n):10.4f}",
                   flush=True)
+    print(f"times in s; warm = median of the later calls, none of which compiled "
+          f"(checked); speedup = peer_warm / ours_warm; load {os.getloadavg()[0]:.2f}")
 
 
 if __name__ == "__main__":

@@ -1,9 +1,11 @@
 """G p and G F p on the double integrator (dt = 0.5, 80 steps): this runtime next to
 zonoopt (C++).
 
-    /work/venv/bin/python bench/hz.py [--steps 80] [--repeats 50] [--unfused-query]
+    python bench/hz.py [--steps 80] [--repeats 50] [--unfused-query]
 
-Prints median build and membership times and the sizes (n_gc, n_gb, n_c), with the
+(from the README's venv, with the bench extras: pip install -e '.[test,bench]').
+Prints cold (the first call in this process) and warm (median of the later
+calls) build and membership times and the sizes (n_gc, n_gb, n_c), with the
 ratio against zonoopt. G F p is built by the runtime's fused chain (always_d over
 an until tube of static sets: S_N = p, S_k = Pre(S_{k+1}; box)); zonoopt gets the
 same chain step by step. The unfused construction (always_d over every until set,
@@ -31,14 +33,21 @@ P_LO, P_HI = np.array([-50.0, -10.0]), np.array([50.0, 10.0])
 QUERY = np.array([70.0, -4.0])          # near both sets' boundaries
 
 
-def median_ms(fn, repeats: int) -> float:
-    fn()                                   # warm up (imports, caches of the first call)
+def cold_warm_ms(fn, repeats: int) -> tuple[float, float]:
+    """(first call, median of `repeats` later calls) in ms."""
+    t0 = time.perf_counter()
+    fn()
+    cold = time.perf_counter() - t0
     times = []
     for _ in range(repeats):
         t0 = time.perf_counter()
         fn()
         times.append(time.perf_counter() - t0)
-    return 1e3 * statistics.median(times)
+    return 1e3 * cold, 1e3 * statistics.median(times)
+
+
+def median_ms(fn, repeats: int) -> float:
+    return cold_warm_ms(fn, repeats)[1]
 
 
 def ours_gp(system, steps):
@@ -58,55 +67,77 @@ def zo_gfp(system, steps):
     return zonoopt_always(system, steps, system.state_lo, system.state_hi, (P_LO, P_HI))
 
 
-def query_ms(Z, repeats: int) -> float:
-    """One membership query on a fresh copy of Z's matrices (no cached factor system)."""
-    return median_ms(lambda: contains(rt.HybridZonotope.from_dense(*Z.dense().values()),
-                                      QUERY), repeats)
+def boundary_points(count: int, seed: int = 0) -> np.ndarray:
+    """Points scattered within 2 m of the continuous-time boundary of G F p,
+    x + v|v|/2 = +-100: about half inside, half outside."""
+    rng = np.random.default_rng(seed)
+    v = rng.uniform(-10, 10, count)
+    side = rng.choice([-1.0, 1.0], count)
+    x = np.clip(side * 100 - v * np.abs(v) / 2 + rng.uniform(-2, 2, count), -100, 100)
+    return np.column_stack([x, v])
+
+
+def per_point_ms(query, points: np.ndarray) -> tuple[float, float, np.ndarray]:
+    """(cold, warm) ms per point of `query` over `points` (cold: the first pass)."""
+    answers = []
+    cold, warm = cold_warm_ms(lambda: answers.append(query(points)), 2)
+    return cold / len(points), warm / len(points), answers[-1]
 
 
 def zo_sizes(Z) -> tuple[int, int, int]:
     return Z.nGc, Z.nGb, Z.nC
 
 
+def build_rows(system, N: int, R: int) -> list:
+    """(name, cold ms, warm ms, sizes) for each build."""
+    red = max(5, R // 5)
+    cases = [("zonoopt 2.5 (C++), G p", lambda: zonoopt_always(system, N, P_LO, P_HI), R, zo_sizes),
+             ("pyspect-compiler hz, G p", lambda: ours_gp(system, N), R, None),
+             ("  + exact reduction", lambda: reduce_exact(ours_gp(system, N)), red, None),
+             ("zonoopt 2.5, G F p (same chain)", lambda: zo_gfp(system, N), R, zo_sizes),
+             ("hz, G F p (fused chain)", lambda: ours_gfp(system, N), R, None),
+             ("  + exact reduction", lambda: reduce_exact(ours_gfp(system, N)), red, None),
+             ("hz, G F p unfused (before)", lambda: ours_gfp(system, N, False), 1, None)]
+    rows = []
+    for name, fn, repeats, sizes in cases:
+        cold, warm = cold_warm_ms(fn, repeats)
+        Z = fn()
+        rows.append((name, cold, warm, sizes(Z) if sizes else Z.sizes()))
+    return rows
+
+
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--steps", type=int, default=80)
     ap.add_argument("--repeats", type=int, default=50)
+    ap.add_argument("--points", type=int, default=300, help="membership queries")
     ap.add_argument("--unfused-query", action="store_true")
     args = ap.parse_args()
     system, N, R = double_integrator(), args.steps, args.repeats
-    few = max(3, R // 10)
-    zo, ours = zonoopt_always(system, N, P_LO, P_HI), ours_gp(system, N)
-    t_zo = median_ms(lambda: zonoopt_always(system, N, P_LO, P_HI), R)
-    t_ours = median_ms(lambda: ours_gp(system, N), R)
-    t_red = median_ms(lambda: reduce_exact(ours_gp(system, N)), max(5, R // 5))
-    zo_f, gfp, unfused = zo_gfp(system, N), ours_gfp(system, N), ours_gfp(system, N, False)
-    t_zo_f = median_ms(lambda: zo_gfp(system, N), R)
-    t_gfp = median_ms(lambda: ours_gfp(system, N), R)
-    t_gfp_red = median_ms(lambda: reduce_exact(ours_gfp(system, N)), max(5, R // 5))
-    t_unf = median_ms(lambda: ours_gfp(system, N, False), 1)
-    gfp_red = reduce_exact(gfp)
-    q_gfp = query_ms(gfp_red, few)
-    q_zo = median_ms(lambda: zo_f.contains_point(QUERY), few)
-    rows = [("zonoopt 2.5 (C++), G p", t_zo, zo_sizes(zo), None),
-            ("pyspect-compiler hz, G p", t_ours, ours.sizes(), None),
-            ("  + exact reduction", t_red, reduce_exact(ours).sizes(), None),
-            ("zonoopt 2.5, G F p (same chain)", t_zo_f, zo_sizes(zo_f), q_zo),
-            ("hz, G F p (fused chain)", t_gfp, gfp.sizes(), None),
-            ("  + exact reduction", t_gfp_red, gfp_red.sizes(), q_gfp),
-            ("hz, G F p unfused (before)", t_unf, unfused.sizes(),
-             query_ms(unfused, 1) if args.unfused_query else None)]
-    print(f"double integrator, dt = {system.dt}, {N} steps, median of {R} "
-          f"(queries: {few}, at {QUERY.tolist()})")
-    print(f"{'':34s} {'build [ms]':>10s} {'n_gc':>6s} {'n_gb':>6s} {'n_c':>6s} "
-          f"{'query [ms]':>10s}")
-    for name, t, (gc, gb, nc), q in rows:
-        qs = f"{q:10.2f}" if q is not None else f"{'-':>10s}"
-        print(f"{name:34s} {t:10.3f} {gc:6d} {gb:6d} {nc:6d} {qs}")
-    print(f"ratio ours / zonoopt, build: G p {t_ours / t_zo:.2f}, G F p {t_gfp / t_zo_f:.2f}; "
-          f"G F p query {q_gfp / q_zo:.2f}")
-    print(f"G F p answer at {QUERY.tolist()}: ours {contains(gfp_red, QUERY)}, "
-          f"zonoopt {bool(zo_f.contains_point(QUERY))}")
+    rows = build_rows(system, N, R)
+    print(f"double integrator, dt = {system.dt}, {N} steps; build: cold = first call, "
+          f"warm = median of {R}")
+    print(f"{'':34s} {'cold [ms]':>10s} {'warm [ms]':>10s} {'n_gc':>6s} {'n_gb':>6s} {'n_c':>6s}")
+    for name, cold, warm, (gc, gb, nc) in rows:
+        print(f"{name:34s} {cold:10.3f} {warm:10.3f} {gc:6d} {gb:6d} {nc:6d}")
+    t_zo, t_ours, t_zo_f, t_gfp = rows[0][2], rows[1][2], rows[3][2], rows[4][2]
+    print(f"ratio ours / zonoopt, warm build: G p {t_ours / t_zo:.2f}, "
+          f"G F p {t_gfp / t_zo_f:.2f}")
+
+    gfp, zo_f = reduce_exact(ours_gfp(system, N)), zo_gfp(system, N)
+    points = boundary_points(args.points)
+    exact = per_point_ms(lambda ps: np.array([contains(gfp, p) for p in ps]), points)
+    zo = per_point_ms(lambda ps: np.array([bool(zo_f.contains_point(p)) for p in ps]), points)
+    truth = exact[2]
+    print(f"\nG F p membership, {len(points)} points near its boundary "
+          f"({int(truth.sum())} inside), ms per point (cold = first pass, warm = second):")
+    print(f"{'':34s} {'cold':>10s} {'warm':>10s} {'wrong':>6s}")
+    for name, (cold, warm, answers) in [("ours, exact (HiGHS)", exact),
+                                        ("zonoopt 2.5 contains_point (ADMM)", zo)]:
+        print(f"{name:34s} {cold:10.3f} {warm:10.3f} {int(np.sum(answers != truth)):6d}")
+    if args.unfused_query:
+        unfused = ours_gfp(system, N, False)
+        print(f"unfused G F p, one query: {median_ms(lambda: contains(unfused, QUERY), 1):.0f} ms")
     print("paper (pyspect HZ), G p: 559 continuous generators, 478 constraints")
 
 

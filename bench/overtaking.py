@@ -1,7 +1,9 @@
 """The paper's overtaking case study (V.C): ours next to hj_reachability 0.7.
 
-    /work/venv/bin/python bench/overtaking.py                       # paper grid, then pyspect's
-    /work/venv/bin/python bench/overtaking.py --grid 101,11,13,31 --no-pyspect-grid   # quick
+    python bench/overtaking.py                       # paper grid, then pyspect's
+    python bench/overtaking.py --grid 101,11,13,31 --no-pyspect-grid   # quick
+
+(from the README's venv, with the bench extras: pip install -e '.[test,bench]').
 
 Both solve the reach tube of `(!d & (right | left | switch)) U goal` from
 specs/overtaking.spec: kinematic bicycle (L = 2.7, a in [-2, 2], delta in
@@ -12,10 +14,13 @@ hand (no code of ours): a bicycle `hj.Dynamics` (optimal inputs at box
 vertices: tan is monotone and v > 0), and a value postprocessor that applies
 min(max(V, C(t)), G(t)) after every step, as ours does.
 
-Each run is a fresh subprocess, so ru_maxrss is that solver's own peak. A run
-is a warm-up (which includes JIT/XLA compilation) followed by up to
---repeats warm runs within --budget seconds; with no warm run the table says
-so and shows the single cold run. `agree` is the share of grid points where
+Each solver runs in a fresh subprocess, so ru_maxrss is that solver's own peak.
+Both are built once, as their users run them (our context and program; the
+peer's dynamics, settings and postprocessor). A run is a cold call (JIT/XLA
+compilation included) followed by at least one and up to --repeats warm calls
+(further ones only within --budget seconds); every warm call runs under a
+compilation counter and the worker fails if one traced or compiled anything.
+The ratio is warm against warm. `agree` is the share of grid points where
 the two value functions have the same sign at t = 0.
 """
 
@@ -50,15 +55,18 @@ PYSPECT_REFERENCE = "pyspect 1.2 (DESIGN.md §8, not rerun): 232 s, 2.6 GB"
 
 
 def timed_runs(run, repeats: int, budget: float) -> dict:
-    """A warm-up run, then warm runs while `repeats` and the time budget allow."""
+    """A cold run, then one warm run, and more while `repeats` and the time budget allow."""
+    from bench.compiles import COUNTER
+
     start = time.perf_counter()
     value = run()
     cold = time.perf_counter() - start
     warm = []
-    while len(warm) < repeats and cold + sum(warm) < budget:
-        start = time.perf_counter()
-        value = run()
-        warm.append(time.perf_counter() - start)
+    while not warm or (len(warm) < repeats and cold + sum(warm) < budget):
+        with COUNTER.forbidden("a warm overtaking run"):
+            start = time.perf_counter()
+            value = run()
+            warm.append(time.perf_counter() - start)
     return {"cold_s": cold, "warm_s": warm, "value": value}
 
 
@@ -178,9 +186,7 @@ def launch(which: str, grid: tuple, args: argparse.Namespace, out: Path) -> dict
 
 
 def realize_time(run: dict) -> tuple[float, str]:
-    if run["warm_s"]:
-        return statistics.median(run["warm_s"]), f"median of {len(run['warm_s'])} warm"
-    return run["cold_s"], "ONE cold run (incl. JIT)"
+    return statistics.median(run["warm_s"]), f"median of {len(run['warm_s'])} warm"
 
 
 def row(name: str, grid: tuple, run: dict, ratio: str = "", agree: str = "") -> str:
@@ -217,23 +223,21 @@ def main() -> None:
         big = None if args.no_pyspect_grid else launch("ours", args.pyspect_grid, args,
                                                        Path(tmp) / "big.npy")
     agree = float(np.mean((mine["value"] <= 0) == (theirs["value"] <= 0)))
-    # warm against warm when both have a warm run, else cold against cold (both incl. JIT)
-    both_warm = bool(mine["warm_s"] and theirs["warm_s"])
-    ratio = (realize_time(theirs)[0] / realize_time(mine)[0] if both_warm
-             else theirs["cold_s"] / mine["cold_s"])
+    ratio = realize_time(theirs)[0] / realize_time(mine)[0]  # warm against warm
+    cold_ratio = theirs["cold_s"] / mine["cold_s"]
     print(f"ours: {mine['steps']} TVD-RK steps; inside at t=0: ours "
           f"{np.mean(mine['value'] <= 0):.4f}, hj_reachability {np.mean(theirs['value'] <= 0):.4f}")
     print(f"{'solver':<16}{'grid':<16}{'compile':>9}{'cold':>10}{'realize':>10}  {'':<26}"
           f"{'peer/us':>7}{'peak MB':>9}{'agree':>8}{'load':>6}")
-    print(row("ours", args.grid, mine, f"{ratio:.2f}x" + ("" if both_warm else "c"),
+    print(row("ours", args.grid, mine, f"{ratio:.2f}x",
               f"{agree:.4f}"))
     print(row("hj_reachability", args.grid, theirs))
     if big is not None:
         goal = "within" if big["peak_mb"] <= 1024 else "OVER"
         print(row("ours", args.pyspect_grid, big) + f"   ({goal} the 1 GB goal)")
         print(f"  {PYSPECT_REFERENCE}")
-    print("times in s; cold = first run incl. JIT/XLA compile; load = 1-min load average;"
-          " a ratio marked c compares cold runs")
+    print(f"times in s; cold = first run incl. JIT/XLA compile (peer/us cold: {cold_ratio:.2f}x);"
+          " realize = warm runs, none of which compiled (checked); load = 1-min load average")
 
 
 if __name__ == "__main__":

@@ -32,17 +32,34 @@ def grid(lo, hi, shape) -> hj.Grid:
         hj.sets.Box(np.asarray(lo, dtype=float), np.asarray(hi, dtype=float)), tuple(shape))
 
 
-def solve_backward(hj_grid, accuracy: str, horizon: float, samples: int, initial, post):
-    """Values at t = 0, dt, ..., T (our time order) of the backward solve from T.
+class BackwardSolver:
+    """hj_reachability built once, as its users run it.
 
+    The dynamics, the settings and the postprocessor are made here, once:
+    `hj.solve` is jitted with the dynamics as a static argument and the
+    postprocessor among the settings' static fields, so building either anew
+    per call (as a throwaway wrapper would) retraces and recompiles every time.
     post(time_to_go, v) is applied after every step; hj_reachability's own
     time runs 0 .. -T, so its t is minus the time to go.
     """
-    settings = hj.SolverSettings.with_accuracy(
-        PRESETS[accuracy], value_postprocessor=lambda t, v: post(-t, v))
-    times = np.linspace(0.0, -horizon, samples)
-    values = hj.solve(settings, DoubleIntegrator(), hj_grid, times, initial, progress_bar=False)
-    return np.asarray(values)[::-1]
+
+    def __init__(self, hj_grid, accuracy: str, horizon: float, samples: int, post) -> None:
+        self.grid = hj_grid
+        self.settings = hj.SolverSettings.with_accuracy(
+            PRESETS[accuracy], value_postprocessor=lambda t, v: post(-t, v))
+        self.dynamics = DoubleIntegrator()
+        self.times = jnp.asarray(np.linspace(0.0, -horizon, samples))
+
+    def __call__(self, initial):
+        """Values at t = 0, dt, ..., T (our time order), as a JAX array."""
+        values = hj.solve(self.settings, self.dynamics, self.grid, self.times, initial,
+                          progress_bar=False)
+        return values[::-1]
+
+
+def solve_backward(hj_grid, accuracy: str, horizon: float, samples: int, initial, post):
+    """Values at t = 0, dt, ..., T (our time order) of one backward solve from T."""
+    return np.asarray(BackwardSolver(hj_grid, accuracy, horizon, samples, post)(initial))
 
 
 def interpolate_tube(tube, horizon: float, time_to_go):
