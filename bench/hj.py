@@ -67,14 +67,14 @@ def peer(problem: str, n: int, accuracy: str):
                                       lambda _, v: jnp.minimum(v, p))
 
         @jax.jit  # the second solve reads the first one's tube: one program, traced once
-        def recur(p):
-            tube = reach(p)
+        def recur(grid, p):
+            tube = reach(p, grid)
             stay = oracle.BackwardSolver(
                 grid, accuracy, HORIZON, SAMPLES,
                 lambda tau, v: jnp.maximum(v, oracle.interpolate_tube(tube, HORIZON, tau)))
-            return stay(p)[0]
+            return stay(p, grid)[0]
 
-        return lambda: np.asarray(recur(p))
+        return lambda: np.asarray(recur(grid, p))
 
     return build
 

@@ -25,7 +25,11 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 from pyspect_compiler.backends.hz import runtime as rt  # noqa: E402
-from pyspect_compiler.backends.hz.runtime.milp import contains  # noqa: E402
+from pyspect_compiler.backends.hz.runtime.milp import (  # noqa: E402
+    _contains_cold,
+    contains,
+    contains_many,
+)
 from pyspect_compiler.backends.hz.runtime.reduce import reduce_exact  # noqa: E402
 from tests.backends.hz.oracles import double_integrator, zonoopt_always  # noqa: E402
 
@@ -126,15 +130,21 @@ def main() -> None:
 
     gfp, zo_f = reduce_exact(ours_gfp(system, N)), zo_gfp(system, N)
     points = boundary_points(args.points)
-    exact = per_point_ms(lambda ps: np.array([contains(gfp, p) for p in ps]), points)
+    cold = per_point_ms(lambda ps: np.array([_contains_cold(gfp, p) for p in ps]), points)
+    # fresh copies: the first pass builds each one's warm-started LP (cold), the second reuses it
+    one_set, many_set = (rt.HybridZonotope.from_dense(*gfp.dense().values()) for _ in range(2))
+    one = per_point_ms(lambda ps: np.array([contains(one_set, p) for p in ps]), points)
+    many = per_point_ms(lambda ps: contains_many(many_set, ps), points)
     zo = per_point_ms(lambda ps: np.array([bool(zo_f.contains_point(p)) for p in ps]), points)
-    truth = exact[2]
+    truth = cold[2]
     print(f"\nG F p membership, {len(points)} points near its boundary "
           f"({int(truth.sum())} inside), ms per point (cold = first pass, warm = second):")
     print(f"{'':34s} {'cold':>10s} {'warm':>10s} {'wrong':>6s}")
-    for name, (cold, warm, answers) in [("ours, exact (HiGHS)", exact),
-                                        ("zonoopt 2.5 contains_point (ADMM)", zo)]:
-        print(f"{name:34s} {cold:10.3f} {warm:10.3f} {int(np.sum(answers != truth)):6d}")
+    for name, (first, warm, answers) in [("ours, one cold HiGHS solve per point", cold),
+                                         ("ours, contains (warm-started LP)", one),
+                                         ("ours, contains_many", many),
+                                         ("zonoopt 2.5 contains_point (ADMM)", zo)]:
+        print(f"{name:34s} {first:10.3f} {warm:10.3f} {int(np.sum(answers != truth)):6d}")
     if args.unfused_query:
         unfused = ours_gfp(system, N, False)
         print(f"unfused G F p, one query: {median_ms(lambda: contains(unfused, QUERY), 1):.0f} ms")

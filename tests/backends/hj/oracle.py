@@ -50,10 +50,13 @@ class BackwardSolver:
         self.dynamics = DoubleIntegrator()
         self.times = jnp.asarray(np.linspace(0.0, -horizon, samples))
 
-    def __call__(self, initial):
-        """Values at t = 0, dt, ..., T (our time order), as a JAX array."""
-        values = hj.solve(self.settings, self.dynamics, self.grid, self.times, initial,
-                          progress_bar=False)
+    def __call__(self, initial, hj_grid=None):
+        """Values at t = 0, dt, ..., T (our time order), as a JAX array.
+
+        Inside a user's own jit, pass the grid as a traced argument (else its
+        arrays are constants that XLA spends seconds folding)."""
+        values = hj.solve(self.settings, self.dynamics, self.grid if hj_grid is None else hj_grid,
+                          self.times, initial, progress_bar=False)
         return values[::-1]
 
 

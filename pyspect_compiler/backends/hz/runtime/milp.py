@@ -10,6 +10,7 @@ import numpy as np
 import scipy.sparse as sp
 from scipy.optimize import Bounds, LinearConstraint, linprog, milp
 
+from . import membership
 from .zonotope import HybridZonotope
 
 _FEASIBLE, _INFEASIBLE = 0, 2
@@ -84,12 +85,45 @@ def is_empty(Z: HybridZonotope) -> bool:
 
 
 def contains(Z: HybridZonotope, point: np.ndarray) -> bool:
-    """Exact point membership (up to the solver's feasibility tolerance, about 1e-7)."""
+    """Exact point membership (up to the solver's feasibility tolerance, about 1e-7).
+
+    Without binaries the query goes to the set's warm-started distance LP
+    (membership.py), whose answers carry certificates; a query it cannot
+    certify, and every set with binaries, gets a cold solve."""
     if Z.known_empty:
         return False
     point = np.asarray(point, dtype=float).reshape(-1)
     if Z.box is not None:
         return bool(np.all(point >= Z.box[0]) and np.all(point <= Z.box[1]))
+    A, b, G, c = _factor_system(Z)
+    if Z.ngb == 0 and membership.available():
+        if "membership" not in Z.cache:
+            Z.cache["membership"] = membership.MembershipLP(A, b, G)
+        answer = Z.cache["membership"].query(point - c)
+        if answer is not None:
+            return answer
+    return _contains_cold(Z, point)
+
+
+def contains_many(Z: HybridZonotope, points: np.ndarray) -> np.ndarray:
+    """`contains` for each row of `points` (an (m, n) array), as a bool array.
+
+    The points are visited in order of angle around their mean, so that each
+    warm-started query starts from the basis of a nearby point."""
+    points = np.asarray(points, dtype=float).reshape(-1, Z.n)
+    out = np.zeros(len(points), dtype=bool)
+    if len(points) == 0:
+        return out
+    offset = points - points.mean(axis=0)
+    order = np.argsort(np.arctan2(offset[:, 1], offset[:, 0])) if Z.n >= 2 else \
+        np.argsort(points[:, 0])
+    for i in order:
+        out[i] = contains(Z, points[i])
+    return out
+
+
+def _contains_cold(Z: HybridZonotope, point: np.ndarray) -> bool:
+    """One feasibility problem from scratch (with the second opinion of _solve)."""
     A, b, G, c = _factor_system(Z)
     A_all = sp.vstack([A, G], format="csr")
     b_all = np.concatenate([b, point - c])
