@@ -5,11 +5,12 @@ zonoopt (C++).
 
 (from the README's venv, with the bench extras: pip install -e '.[test,bench]').
 Prints cold (the first call in this process) and warm (median of the later
-calls) build and membership times and the sizes (n_gc, n_gb, n_c), with the
-ratio against zonoopt. G F p is built by the runtime's fused chain (always_d over
-an until tube of static sets: S_N = p, S_k = Pre(S_{k+1}; box)); zonoopt gets the
-same chain step by step. The unfused construction (always_d over every until set,
-O(N^2)) is shown for reference; its membership query (~10 s) only with --unfused-query.
+calls) build and membership times, in CPU time (single-threaded on both sides),
+and the sizes (n_gc, n_gb, n_c), with the ratio against zonoopt. G F p is built by
+the runtime's fused chain (always_d over an until tube of static sets: S_N = p,
+S_k = Pre(S_{k+1}; box)); zonoopt gets the same chain step by step. The unfused
+construction (always_d over every until set, O(N^2)) is shown for reference; its
+membership query (~10 s) only with --unfused-query.
 """
 
 from __future__ import annotations
@@ -27,6 +28,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 from pyspect_compiler.backends.hz import runtime as rt  # noqa: E402
 from pyspect_compiler.backends.hz.runtime.milp import (  # noqa: E402
     _contains_cold,
+    _factor_system,
     contains,
     contains_many,
 )
@@ -35,23 +37,33 @@ from tests.backends.hz.oracles import double_integrator, zonoopt_always  # noqa:
 
 P_LO, P_HI = np.array([-50.0, -10.0]), np.array([50.0, 10.0])
 QUERY = np.array([70.0, -4.0])          # near both sets' boundaries
+# Both sides are single-threaded numpy/scipy/C++: CPU time is what a call costs, and
+# unlike wall time it does not count the waits of a machine shared with other jobs.
+CLOCK = time.process_time
 
 
 def cold_warm_ms(fn, repeats: int) -> tuple[float, float]:
-    """(first call, median of `repeats` later calls) in ms."""
-    t0 = time.perf_counter()
+    """(first call, median of `repeats` later calls) in ms of this process's CPU time."""
+    t0 = CLOCK()
     fn()
-    cold = time.perf_counter() - t0
+    cold = CLOCK() - t0
     times = []
     for _ in range(repeats):
-        t0 = time.perf_counter()
+        t0 = CLOCK()
         fn()
-        times.append(time.perf_counter() - t0)
+        times.append(CLOCK() - t0)
     return 1e3 * cold, 1e3 * statistics.median(times)
 
 
 def median_ms(fn, repeats: int) -> float:
     return cold_warm_ms(fn, repeats)[1]
+
+
+def materialized(Z):
+    """Z with its sparse matrices assembled (zonoopt's ops return assembled matrices;
+    ours are lazy until a solver needs them, so the fair build time includes this)."""
+    _factor_system(Z)
+    return Z
 
 
 def ours_gp(system, steps):
@@ -96,10 +108,12 @@ def build_rows(system, N: int, R: int) -> list:
     """(name, cold ms, warm ms, sizes) for each build."""
     red = max(5, R // 5)
     cases = [("zonoopt 2.5 (C++), G p", lambda: zonoopt_always(system, N, P_LO, P_HI), R, zo_sizes),
-             ("pyspect-compiler hz, G p", lambda: ours_gp(system, N), R, None),
+             ("pyspect-compiler hz, G p", lambda: materialized(ours_gp(system, N)), R, None),
+             ("  (lazy, matrices not assembled)", lambda: ours_gp(system, N), R, None),
              ("  + exact reduction", lambda: reduce_exact(ours_gp(system, N)), red, None),
              ("zonoopt 2.5, G F p (same chain)", lambda: zo_gfp(system, N), R, zo_sizes),
-             ("hz, G F p (fused chain)", lambda: ours_gfp(system, N), R, None),
+             ("hz, G F p (fused chain)", lambda: materialized(ours_gfp(system, N)), R, None),
+             ("  (lazy, matrices not assembled)", lambda: ours_gfp(system, N), R, None),
              ("  + exact reduction", lambda: reduce_exact(ours_gfp(system, N)), red, None),
              ("hz, G F p unfused (before)", lambda: ours_gfp(system, N, False), 1, None)]
     rows = []
@@ -124,8 +138,8 @@ def main() -> None:
     print(f"{'':34s} {'cold [ms]':>10s} {'warm [ms]':>10s} {'n_gc':>6s} {'n_gb':>6s} {'n_c':>6s}")
     for name, cold, warm, (gc, gb, nc) in rows:
         print(f"{name:34s} {cold:10.3f} {warm:10.3f} {gc:6d} {gb:6d} {nc:6d}")
-    t_zo, t_ours, t_zo_f, t_gfp = rows[0][2], rows[1][2], rows[3][2], rows[4][2]
-    print(f"ratio ours / zonoopt, warm build: G p {t_ours / t_zo:.2f}, "
+    t_zo, t_ours, t_zo_f, t_gfp = rows[0][2], rows[1][2], rows[4][2], rows[5][2]
+    print(f"ratio ours (matrices assembled) / zonoopt, warm build: G p {t_ours / t_zo:.2f}, "
           f"G F p {t_gfp / t_zo_f:.2f}")
 
     gfp, zo_f = reduce_exact(ours_gfp(system, N)), zo_gfp(system, N)

@@ -132,3 +132,39 @@ def removable(Z) -> bool:
 def test_precheck_agrees_with_the_rules_read_off_the_dense_matrices(ctx):
     for name, Z in _precheck_cases(ctx):
         assert (reduce_exact(Z) is Z) == (not removable(Z)), name
+
+
+def _reduction_cases():
+    system = double_integrator()
+    ctx80 = rt.HZContext(system, horizon=80 * system.dt)
+    box = rt.box(ctx80, {"x": (-50, 50)})
+    yield "G F p", rt.always_d(ctx80, rt.until_d(ctx80, box, rt.universe(ctx80))).sets[0]
+    yield "G p", rt.always_d(ctx80, box).sets[0]
+    ctx6 = rt.HZContext(system, horizon=3.0)
+    halves = rt.union(ctx6, rt.box(ctx6, {"x": (-60, 10)}), rt.halfspace(ctx6, {"x": 1.0,
+                                                                               "v": 4.0}, 30.0))
+    yield "G (p | h)", rt.always_d(ctx6, halves).sets[0]
+
+
+@pytest.mark.parametrize("name, Z", list(_reduction_cases()), ids=lambda v: v
+                         if isinstance(v, str) else "")
+def test_dense_worklist_reduction_equals_the_sparse_rounds(name, Z, monkeypatch):
+    """The dense one-at-a-time path gives the sizes and the set of the sparse rounds."""
+    from pyspect_compiler.backends.hz.runtime import reduce as reduce_module
+    from pyspect_compiler.backends.hz.runtime.milp import contains_many
+
+    dense = reduce_exact(Z)
+    monkeypatch.setattr(reduce_module, "DENSE_MAX_ENTRIES", 0)
+    sparse = reduce_exact(Z)
+    assert dense.sizes() == sparse.sizes()
+    if name == "G F p":
+        assert dense.sizes() == (233, 0, 151)    # 9 chained eliminations
+    rng = np.random.default_rng(3)
+    v = rng.uniform(-10, 10, 150)
+    edge = np.column_stack([rng.choice([-1.0, 1.0], 150) * 100 - v * np.abs(v) / 2
+                            + rng.uniform(-3, 3, 150), v]).clip([-100, -10], [100, 10])
+    points = np.vstack([_points(5, 150), edge])
+    if Z.ngb:
+        points = points[::10]     # MILPs: a few points
+    assert np.array_equal(contains_many(dense, points), contains_many(sparse, points))
+    assert np.array_equal(contains_many(dense, points), contains_many(Z, points))

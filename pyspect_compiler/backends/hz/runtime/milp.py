@@ -20,6 +20,9 @@ def _factor_system(Z: HybridZonotope) -> tuple[sp.csr_array, np.ndarray, sp.csr_
     """(A_eq, b_eq) of the factor constraints and (G, c) of the map, in 0-1 binaries."""
     key = "factor_system"
     if key not in Z.cache:
+        if Z.ngb == 0:   # most sets: no binary columns to append
+            Z.cache[key] = (Z.Ac.csr(), Z.b.dense().copy(), Z.Gc.csr(), Z.c.copy())
+            return Z.cache[key]
         Ab, Gb = Z.Ab.csr(), Z.Gb.csr()
         ones = np.ones(Z.ngb)
         A = sp.hstack([Z.Ac.csr(), 2.0 * Ab], format="csr")

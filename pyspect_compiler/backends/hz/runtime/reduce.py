@@ -10,6 +10,12 @@ Exact steps:
   solved from row i and substituted: one factor and one row fewer. Pairs (i, j) are
   taken in batches where no chosen factor appears in another chosen row, so every
   bound used is implied by factors that keep their boxes (no circular argument).
+
+Eliminations often form a chain (on G F p each one exposes the next implied
+bound), so a round would remove a single factor and rebuild every matrix.
+Small systems are therefore reduced on dense arrays one elimination at a time,
+rechecking only the rows an elimination changed; large ones take the sparse
+rounds.
 """
 
 from __future__ import annotations
@@ -81,6 +87,10 @@ def _eliminate(A, G, b, c, pairs):
             b_new[keep_r], c_new, len(cols))
 
 
+# Dense rounds up to this many entries of [A; G] (8 MB): far above G F p's 162 x 242.
+DENSE_MAX_ENTRIES = 1_000_000
+
+
 def reduce_exact(Z: HybridZonotope, rounds: int = 20, precheck: bool = True) -> HybridZonotope:
     """An equal set with no more factors or rows (Z itself when nothing can go).
 
@@ -88,6 +98,8 @@ def reduce_exact(Z: HybridZonotope, rounds: int = 20, precheck: bool = True) -> 
     cheaper than building the matrices when there is nothing to remove."""
     if Z.known_empty or Z.box is not None or (precheck and _nothing_to_remove(Z)):
         return Z
+    if (Z.nc + Z.n) * (Z.ngc + Z.ngb) <= DENSE_MAX_ENTRIES:
+        return _reduce_dense(Z)
     A, G, b, c = _unpack(Z)
     ngc = Z.ngc
     for _ in range(rounds):
@@ -103,6 +115,56 @@ def reduce_exact(Z: HybridZonotope, rounds: int = 20, precheck: bool = True) -> 
     if empty:
         return empty_set(Z.n)
     return _pack(A, G, b, c, ngc)
+
+
+def _reduce_dense(Z: HybridZonotope) -> HybridZonotope:
+    """The same eliminations one at a time on dense arrays, driven by a worklist.
+
+    Eliminating (i, j) changes only the rows with an entry in column j, so only
+    those rows can gain an implied bound: they are (re)checked, nothing else.
+    One elimination at a time is the plain argument of the module docstring
+    (every bound used is implied by the current system), so no batch rule is needed.
+    """
+    A = np.hstack([Z.Ac.dense(), Z.Ab.dense()])
+    G = np.hstack([Z.Gc.dense(), Z.Gb.dense()])
+    b, c, ngc = Z.b.dense().copy(), Z.c.copy(), Z.ngc
+    row_sum = np.abs(A).sum(axis=1)
+    absA = np.abs(A)
+    has_candidate = (_implied(absA[:, :ngc], b[:, None], row_sum[:, None])).any(axis=1)
+    work = list(np.nonzero(has_candidate)[0][::-1])
+    while work:
+        i = work.pop()
+        j = _best_implied(A[i, :ngc], b[i], row_sum[i])
+        if j is None:
+            continue
+        touched = np.nonzero(A[:, j])[0]
+        touched = touched[touched != i]
+        cols = np.nonzero(A[i])[0]
+        factor = A[i, cols] / A[i, j]
+        shift = b[i] / A[i, j]
+        b[touched] -= A[touched, j] * shift
+        c += G[:, j] * shift
+        A[np.ix_(touched, cols)] -= np.outer(A[touched, j], factor)
+        G[:, cols] -= np.outer(G[:, j], factor)
+        A[i], b[i], A[:, j], G[:, j] = 0.0, 0.0, 0.0, 0.0
+        row_sum[touched] = np.abs(A[touched]).sum(axis=1)
+        work.extend(touched.tolist())
+    nonzero_rows = np.any(A != 0, axis=1)
+    if np.any(np.abs(b[~nonzero_rows]) > 1e-12):
+        return empty_set(Z.n)
+    used = np.any(A != 0, axis=0) | np.any(G != 0, axis=0)
+    ngc = int(np.sum(used[:ngc]))
+    A, G, b = A[nonzero_rows][:, used], G[:, used], b[nonzero_rows]
+    return _pack(sp.csc_array(A), sp.csc_array(G), b, c, ngc)
+
+
+def _best_implied(row: np.ndarray, b_i: float, row_sum: float) -> int | None:
+    """The continuous factor with the largest entry whose box row i implies, if any."""
+    absr = np.abs(row)
+    ok = _implied(absr, b_i, row_sum)
+    if not ok.any():
+        return None
+    return int(np.argmax(np.where(ok, absr, -1.0)))
 
 
 def _summed(blk: Blocks) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

@@ -70,26 +70,22 @@ class Blocks:
     def coo(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """All entries in global coordinates (duplicates are summed by consumers)."""
         if self._coo is None:
-            rows, cols, vals = [], [], []
+            # Collect the leaves and their offsets first, then shift them all in
+            # three vectorized passes: a chain of N steps has O(N) leaves, and
+            # per-leaf numpy arithmetic would dominate the assembly.
+            leaves, row0, col0 = [], [], []
             stack = [(self, 0, 0)]
             while stack:   # iterative: recursions are as deep as the horizon
                 blk, r0, c0 = stack.pop()
-                if blk._coo is not None:
-                    br, bc, bv = blk._coo
-                    rows.append(br + r0)
-                    cols.append(bc + c0)
-                    vals.append(bv)
-                    continue
-                if blk.leaf is not None:
-                    br, bc, bv = blk.leaf
-                    rows.append(br + r0)
-                    cols.append(bc + c0)
-                    vals.append(bv)
-                stack.extend((sub, r0 + dr, c0 + dc) for dr, dc, sub in blk.parts)
-            if rows:
-                self._coo = (np.concatenate(rows), np.concatenate(cols), np.concatenate(vals))
-            else:
-                self._coo = (_EMPTY_I, _EMPTY_I, _EMPTY_F)
+                leaf = blk._coo if blk._coo is not None else blk.leaf
+                if leaf is not None and len(leaf[0]):
+                    leaves.append(leaf)
+                    row0.append(r0)
+                    col0.append(c0)
+                if blk._coo is None:
+                    for dr, dc, sub in blk.parts:
+                        stack.append((sub, r0 + dr, c0 + dc))
+            self._coo = _shifted(leaves, row0, col0)
         return self._coo
 
     def csr(self) -> sp.csr_array:
@@ -101,6 +97,22 @@ class Blocks:
         rows, cols, vals = self.coo()
         np.add.at(out, (rows, cols), vals)
         return out
+
+
+def _shifted(leaves: list, row0: list, col0: list) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The leaves' entries concatenated, each shifted by its (row0, col0)."""
+    if not leaves:
+        return (_EMPTY_I, _EMPTY_I, _EMPTY_F)
+    if len(leaves) == 1:
+        rows, cols, vals = leaves[0]
+        return rows + row0[0], cols + col0[0], vals
+    sizes = [len(leaf[0]) for leaf in leaves]
+    rows = np.concatenate([leaf[0] for leaf in leaves])
+    cols = np.concatenate([leaf[1] for leaf in leaves])
+    vals = np.concatenate([leaf[2] for leaf in leaves])
+    rows += np.repeat(np.asarray(row0, dtype=rows.dtype), sizes)
+    cols += np.repeat(np.asarray(col0, dtype=cols.dtype), sizes)
+    return rows, cols, vals
 
 
 class Vec:
@@ -136,7 +148,8 @@ class Vec:
                 if v._dense is not None:
                     out[off:off + v.size] = v._dense
                 else:
-                    stack.extend((sub, off + o) for o, sub in v.parts)
+                    for o, sub in v.parts:
+                        stack.append((sub, off + o))
             self._dense = out
         return self._dense
 
