@@ -96,6 +96,47 @@ class Grid:
         return jnp.concatenate([jnp.flip(head, axis=ax), values, tail], axis=ax)
 
 
+    def shifted(self, values, axis: int, offset: int):
+        """`values` read `offset` points along grid axis `axis`, ghost cells past the ends.
+
+        out[..., i, ...] = values[..., i + offset, ...] inside the grid; past an
+        end, the ghost cells of `pad` (the same values). Built from pad, slice
+        and select only, never a concatenation, so XLA fuses the read into the
+        kernel that uses it: a first-order step is one pass over the grid
+        instead of a padded copy of V per axis plus the update.
+        """
+        if offset == 0:
+            return values
+        n = self.shape[axis]
+        if abs(offset) >= n:
+            raise ValueError(f"shift {offset} spans the whole axis of {n} points")
+        ax = values.ndim - self.ndim + axis
+        index = lax.broadcasted_iota(np.int32, values.shape, ax) + offset
+        moved = _moved(values, ax, offset)
+        if self.periodic[axis]:
+            wrapped = _moved(values, ax, offset - n if offset > 0 else offset + n)
+            return jnp.where((index >= n) | (index < 0), wrapped, moved)
+        wall = max(self.spacing)
+        if offset > 0:
+            last = lax.slice_in_dim(values, n - 1, n, axis=ax)
+            before = lax.slice_in_dim(values, n - 2, n - 1, axis=ax)
+            k = (index - (n - 1)).astype(values.dtype)      # cells past the last point
+            ghost = jnp.maximum(last + k * (last - before), k * wall)
+            return jnp.where(index > n - 1, ghost, moved)
+        first = lax.slice_in_dim(values, 0, 1, axis=ax)
+        second = lax.slice_in_dim(values, 1, 2, axis=ax)
+        k = (-index).astype(values.dtype)                   # cells before the first point
+        ghost = jnp.maximum(first + k * (first - second), k * wall)
+        return jnp.where(index < 0, ghost, moved)
+
+
+def _moved(values, axis: int, offset: int):
+    """values[i + offset] along `axis` where that index exists, 0 elsewhere."""
+    config = [(0, 0, 0)] * values.ndim
+    config[axis] = (-offset, offset, 0)
+    return lax.pad(values, jnp.zeros((), values.dtype), config)
+
+
 def _ramp(width: int, axis: int, ndim: int, dtype) -> np.ndarray:
     shape = [1] * ndim
     shape[axis] = width

@@ -61,8 +61,7 @@ def spatial_rhs(ctx) -> Callable:
     def rhs(v):
         means, dissipation = [], 0.0
         for axis in range(grid.ndim):
-            padded = grid.pad(v, axis, width)
-            left, right = one_sided(scheme, padded, grid.spacing[axis], axis, grid.shape[axis])
+            left, right = _derivatives(grid, v, axis, scheme, width)
             means.append(0.5 * (left + right))
             alpha = ham.alphas[axis]
             if not (isinstance(alpha, float) and alpha == 0.0):
@@ -70,6 +69,24 @@ def spatial_rhs(ctx) -> Callable:
         return ham.evaluate(means) + dissipation
 
     return rhs
+
+
+def _derivatives(grid, v, axis: int, scheme: str, width: int):
+    """(left, right) one-sided derivatives of V along `axis`.
+
+    First order reads V through Grid.shifted, which XLA fuses with the
+    Hamiltonian, the dissipation, the RK update and the constraint into one
+    kernel per step (about 10 % faster on 361x361, bitwise the same values).
+    Wider stencils read one padded copy per axis: fused into every consumer,
+    the boundary selects of their many shifted reads were recomputed over and
+    over (2-4x slower for WENO5).
+    """
+    if scheme == "first":
+        inverse = 1.0 / grid.spacing[axis]
+        return ((v - grid.shifted(v, axis, -1)) * inverse,
+                (grid.shifted(v, axis, 1) - v) * inverse)
+    padded = grid.pad(v, axis, width)
+    return one_sided(scheme, padded, grid.spacing[axis], axis, grid.shape[axis])
 
 
 def _backward(ctx, impose: Callable, constraint, target=None):
