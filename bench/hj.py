@@ -2,7 +2,7 @@
 
     python bench/hj.py [--sizes 91,181,361] [--repeats 5] [--problems "G p,G F p"]
 
-(from the README's venv, with the bench extras: pip install -e '.[test,bench]').
+(in the README's venv: pip install -e '.[test]' installs the peers).
 Same grid, spatial scheme, TVD-RK order, CFL number (0.75), horizon (40 s) and
 time samples (41) for both. Each side is built once, as its users run it (our
 context and program; the peer's dynamics, settings and postprocessor), then
@@ -30,12 +30,19 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
+from bench import roofline  # noqa: E402
 from bench.compiles import COUNTER  # noqa: E402
 from pyspect_compiler.backends.hj import runtime as rt  # noqa: E402
 from tests.backends.hj import oracle  # noqa: E402
 from tests.backends.hj.systems import double_integrator, stays_in_strip  # noqa: E402
 
 HORIZON, SAMPLES = 40.0, 41
+IN_CACHE = 61      # a 61x61 float32 grid (15 KB per array) stays in L1/L2 through a step
+
+
+def context(n: int, accuracy: str) -> rt.HJContext:
+    return rt.HJContext(double_integrator(), HORIZON, (n, n), accuracy=accuracy,
+                        integrator=oracle.INTEGRATOR[accuracy], time_samples=SAMPLES)
 
 
 def ours(problem: str, n: int, accuracy: str):
@@ -47,8 +54,7 @@ def ours(problem: str, n: int, accuracy: str):
         return {"phi": rt.rci(c, rt.reach(c, p, rt.universe(c)))}
 
     def build():
-        ctx = rt.HJContext(double_integrator(), HORIZON, (n, n), accuracy=accuracy,
-                           integrator=oracle.INTEGRATOR[accuracy], time_samples=SAMPLES)
+        ctx = context(n, accuracy)
         return lambda: rt.realize(ctx, program)["phi"].values
 
     return build
@@ -100,18 +106,44 @@ def agreement(values: np.ndarray, problem: str, n: int) -> float:
     return float(np.mean((values <= 0) == truth))
 
 
+def roofline_rows(cases: list, rates: dict) -> None:
+    """Beside the times: our rate against the bare kernel, the DRAM bound and the
+    in-cache ceiling, measured in this run (see bench/roofline.py)."""
+    bandwidth = roofline.copy_bandwidth()
+    print(f"\ncopy bandwidth (64 MB jnp copy, read + write): {bandwidth:.1f} GB/s; "
+          f"in-cache ceiling: the same step kernel on {IN_CACHE}x{IN_CACHE}")
+    print(f"{'grid':>9} {'scheme':6} {'solve':>8} {'kernel':>8} {'B/upd':>7} {'DRAM-bound':>10} "
+          f"{'in-cache':>9} {'solve/in-cache':>14}   (rates in 1e9 point-updates/s)")
+    ceilings = {}
+    for n, accuracy in cases:
+        if accuracy not in ceilings:
+            ceilings[accuracy] = roofline.update_rate(context(IN_CACHE, accuracy), steps=2000)
+        ctx = context(n, accuracy)
+        per_update = roofline.bytes_per_update(ctx)
+        kernel = roofline.update_rate(ctx, steps=max(20, 2000 * 61 * 61 // (n * n)))
+        solve = max(r for (m, a, _), r in rates.items() if (m, a) == (n, accuracy))
+        print(f"{f'{n}x{n}':>9} {accuracy:6} {solve / 1e9:8.3f} {kernel / 1e9:8.3f} "
+              f"{per_update:7.1f} {bandwidth / per_update:10.3f} {ceilings[accuracy] / 1e9:9.3f} "
+              f"{solve / ceilings[accuracy]:14.2f}", flush=True)
+    print("solve = a whole warm solve (time loop, constraint, tube) in point-updates/s; kernel = "
+          "the bare step loop on that grid; B/upd = bytes XLA's cost analysis counts per step "
+          "and grid point; DRAM-bound = copy bandwidth / B/upd")
+
+
 def main() -> None:
     parser = argparse.ArgumentParser()
     parser.add_argument("--sizes", default="91,181,361")
     parser.add_argument("--repeats", type=int, default=5)
     parser.add_argument("--problems", default="G p,G F p")
     parser.add_argument("--no-peer", action="store_true", help="time ours only")
+    parser.add_argument("--no-roofline", action="store_true")
     args = parser.parse_args()
     sizes = [int(s) for s in args.sizes.split(",")]
     cases = [(n, "first") for n in sizes] + [(n, "weno5") for n in sizes]
     print(f"{'problem':8} {'grid':>9} {'scheme':6} {'ours_cold':>9} {'ours_warm':>9} "
-          f"{'peer_cold':>9} {'peer_warm':>9} {'speedup':>7} {'agree_ours':>10} "
+          f"{'peer_cold':>9} {'peer_warm':>9} {'speedup':>7} {'Gupd/s':>6} {'agree_ours':>10} "
           f"{'agree_peer':>10}")
+    rates = {}
     for problem in args.problems.split(","):
         for n, accuracy in cases:
             repeats = max(3, args.repeats * 91 * 91 // (n * n))
@@ -123,12 +155,20 @@ def main() -> None:
             else:
                 p_cold, p_warm, p_v = cold_and_warm(peer(problem, n, accuracy), repeats,
                                                     "hj_reachability " + name)
+            solves = 1 if problem == "G p" else 2
+            updates = n * n * context(n, accuracy).substeps * (SAMPLES - 1) * solves
+            rates[(n, accuracy, problem)] = updates / o_warm
             print(f"{problem:8} {f'{n}x{n}':>9} {accuracy:6} {o_cold:9.3f} {o_warm:9.4f} "
                   f"{p_cold:9.3f} {p_warm:9.4f} {p_warm / o_warm:6.1f}x "
-                  f"{agreement(o_v, problem, n):10.4f} {agreement(p_v, problem, n):10.4f}",
+                  f"{updates / o_warm / 1e9:6.3f} "
+                  f"{agreement(o_v, problem, n):10.4f} "
+                  f"{'-' if args.no_peer else f'{agreement(p_v, problem, n):.4f}':>10}",
                   flush=True)
     print(f"times in s; warm = median of the later calls, none of which compiled "
-          f"(checked); speedup = peer_warm / ours_warm; load {os.getloadavg()[0]:.2f}")
+          f"(checked); speedup = peer_warm / ours_warm; Gupd/s = ours, 1e9 point-updates/s; "
+          f"load {os.getloadavg()[0]:.2f}")
+    if not args.no_roofline:
+        roofline_rows(cases, rates)
 
 
 if __name__ == "__main__":

@@ -3,7 +3,7 @@ zonoopt (C++).
 
     python bench/hz.py [--steps 80] [--repeats 50] [--unfused-query]
 
-(from the README's venv, with the bench extras: pip install -e '.[test,bench]').
+(in the README's venv: pip install -e '.[test]' installs the peers).
 Prints cold (the first call in this process) and warm (median of the later
 calls) build and membership times, in CPU time (single-threaded on both sides),
 and the sizes (n_gc, n_gb, n_c), with the ratio against zonoopt. G F p is built by

@@ -3,7 +3,7 @@
     python bench/overtaking.py                       # paper grid, then pyspect's
     python bench/overtaking.py --grid 101,11,13,31 --no-pyspect-grid   # quick
 
-(from the README's venv, with the bench extras: pip install -e '.[test,bench]').
+(in the README's venv: pip install -e '.[test]' installs the peers).
 
 Both solve the reach tube of `(!d & (right | left | switch)) U goal` from
 specs/overtaking.spec: kinematic bicycle (L = 2.7, a in [-2, 2], delta in
