@@ -138,7 +138,7 @@ def _reduction_cases():
     system = double_integrator()
     ctx80 = rt.HZContext(system, horizon=80 * system.dt)
     box = rt.box(ctx80, {"x": (-50, 50)})
-    yield "G F p", rt.always_d(ctx80, rt.until_d(ctx80, box, rt.universe(ctx80))).sets[0]
+    yield "G F p", rt.always_until_d(ctx80, box, rt.universe(ctx80)).sets[0]  # the fused chain
     yield "G p", rt.always_d(ctx80, box).sets[0]
     ctx6 = rt.HZContext(system, horizon=3.0)
     halves = rt.union(ctx6, rt.box(ctx6, {"x": (-60, 10)}), rt.halfspace(ctx6, {"x": 1.0,
