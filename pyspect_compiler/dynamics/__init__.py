@@ -8,9 +8,9 @@ from importlib import import_module
 
 _WHERE = {
     "HJSystem": "model", "LinearSystem": "model", "affine_decompose": "symbolic",
-    "diff": "symbolic", "free_vars": "symbolic", "simplify": "symbolic", "hj_system": "hj",
+    "diff": "symbolic", "free_vars": "symbolic", "simplify": "symbolic",
     "linear_matrices": "linear", "linear_system": "linear", "zoh": "linear",
-    "to_jax": "jaxgen", "to_python": "text", "to_text": "text",
+    "to_python": "text", "to_text": "text",
 }
 
 __all__ = sorted(_WHERE)

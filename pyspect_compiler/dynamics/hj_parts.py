@@ -2,7 +2,8 @@
 
 `pyspect check --backend hj` needs to know whether HJ can solve a system
 (continuous time; control-affine, or monotone in each input) but must not pay
-for importing JAX; `dynamics/hj.py` builds the JAX callables from these parts.
+for importing JAX; the generated program's prelude (backends/hj/codegen.py) writes the JAX
+source from these parts.
 """
 
 from __future__ import annotations

@@ -7,9 +7,9 @@ import numpy as np
 import pytest
 
 from pyspect_compiler.diagnostics import CompileError, Span
-from pyspect_compiler.dynamics import hj_system
 
 from .exprs import FILE, col, equation_span, system
+from .hj import hj_system
 
 L = 2.5
 BICYCLE = dict(

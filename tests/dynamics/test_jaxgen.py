@@ -8,9 +8,10 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from pyspect_compiler.dynamics import to_jax, to_python
+from pyspect_compiler.dynamics import to_python
 
 from .exprs import expr
+from .jaxgen import to_jax
 
 CASES = [
     ("v*cos(theta) - 2*sin(theta)^2", lambda v, theta: v * np.cos(theta) - 2 * np.sin(theta) ** 2),

@@ -6,10 +6,11 @@ import numpy as np
 import pytest
 
 from pyspect_compiler.diagnostics import CompileError
-from pyspect_compiler.dynamics import affine_decompose, diff, free_vars, simplify, to_jax
+from pyspect_compiler.dynamics import affine_decompose, diff, free_vars, simplify
 from pyspect_compiler.dynamics.text import to_text
 
 from .exprs import col, expr
+from .jaxgen import to_jax
 
 INPUTS = {"u": "input", "w": "input", "delta": "input", "d": "disturbance"}
 

@@ -128,7 +128,8 @@ def test_the_compiled_model_of_the_paper_spec_runs_like_the_hand_built_one():
     same value function as the HJSystem built by hand (the runtime's input contract)."""
     from pathlib import Path
 
-    from pyspect_compiler.dynamics import hj_system
+    from dynamics.hj import hj_system
+
     from pyspect_compiler.frontend import parse_file
 
     from .systems import double_integrator

@@ -1,4 +1,4 @@
-"""Compile a resolved expression to an elementwise JAX function.
+"""Test oracle: a resolved expression compiled to an elementwise JAX function by closures.
 
 `to_jax(expr)` returns `fn(env)` where env maps variable names to arrays (or
 scalars); the result broadcasts like numpy. The expression tree is walked once,
@@ -12,7 +12,7 @@ from collections.abc import Callable, Mapping
 
 import jax.numpy as jnp
 
-from ..frontend.ast import Call, Expr, Name, Neg, Num, Var
+from pyspect_compiler.frontend.ast import Call, Expr, Name, Neg, Num, Var
 
 JaxFn = Callable[[Mapping[str, object]], object]
 

@@ -1,4 +1,5 @@
-"""The HJ model: continuous dynamics compiled to JAX callables over a grid."""
+"""Test oracle: the HJ model with its dynamics as JAX closures (tests/dynamics/jaxgen.py),
+independent of the generated program's JAX source (dynamics/text.to_python)."""
 
 from __future__ import annotations
 
@@ -7,10 +8,11 @@ from collections.abc import Callable, Sequence
 import jax.numpy as jnp
 import numpy as np
 
-from ..frontend.ast import Expr, System, VarDecl
-from .hj_parts import AffineParts, check_hj, hj_rhs
+from pyspect_compiler.dynamics.hj_parts import AffineParts, check_hj, hj_rhs
+from pyspect_compiler.dynamics.model import HJSystem
+from pyspect_compiler.frontend.ast import Expr, System, VarDecl
+
 from .jaxgen import JaxFn, to_jax
-from .model import HJSystem
 
 
 def _bounds(decls: Sequence[VarDecl]) -> tuple[np.ndarray, np.ndarray]:
