@@ -10,13 +10,14 @@ from dataclasses import dataclass
 from typing import Any
 
 from ..diagnostics import CompileError
+from ..frontend.ast import no_spec_named
 from .base import get_backend
 from .codegen import emit_module, load_module
 
 
 def no_such_spec(compiled: Any, name: str, known: Sequence[str]) -> CompileError:
-    return CompileError(f"no spec named {name!r}", compiled.spec_file.span,
-                        hint=f"specs in this file: {', '.join(known)}")
+    """No spec `name` among the compiled ones (frontend.ast.no_spec_named says it)."""
+    return no_spec_named(name, list(known), compiled.spec_file.span)
 
 
 def accepted_specs(compiled: Any, specs: Sequence[str] | None = None) -> list[str]:

@@ -82,7 +82,7 @@ def parse_formula(text: str, props: Mapping[str, str | ast.Formula] | None = Non
               for name, body in props.items()}
     check_prop_cycles(bodies)
     rules = FormulaRules(True, next_allowed=logic != "ltl_ct",
-                         next_error="X (next) is not in the logic ltl_ct")
+                         next_error=ast.next_not_in_ltl_ct())
 
     def run() -> ast.Formula:
         return resolve_formula(parse_ast(text, filename, "formula_text"),

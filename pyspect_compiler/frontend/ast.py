@@ -14,7 +14,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from ..diagnostics import UNKNOWN_SPAN, Span
+from ..diagnostics import UNKNOWN_SPAN, CompileError, Span
 from ..options import OptionValue
 
 # ---------------------------------------------------------------- expressions
@@ -77,6 +77,22 @@ class Call:
 
 
 Expr = Num | Name | Var | BinOp | Neg | Call
+
+LOGICS = ("ltl", "ltl_ct")  # the logic fragments a `logic` line may name
+
+
+def next_not_in_ltl_ct(whose: str | None = None) -> str:
+    """The one wording of "X is not in ltl_ct": the front end's error (no `whose`) and a
+    backend's reason (`whose="hj's"`)."""
+    where = "the logic ltl_ct" if whose is None else f"ltl_ct, {whose} logic"
+    return f"X (next) is not in {where}"
+
+
+def no_spec_named(name: str, known: tuple[str, ...] | list[str], span: Span) -> CompileError:
+    """The one "no spec named" error (the API, the CLI's --spec, the monitor)."""
+    return CompileError(f"no spec named {name!r}", span,
+                        hint=f"specs in this file: {', '.join(known) or 'none'}")
+
 
 FUNCTIONS = {"sin": 1, "cos": 1, "tan": 1, "sqrt": 1, "exp": 1, "abs": 1, "min": 2, "max": 2}
 
@@ -261,7 +277,11 @@ class SpecFile:
         return next(p for p in self.props if p.name == name)
 
     def spec(self, name: str) -> SpecDecl:
-        return next(s for s in self.specs if s.name == name)
+        """The spec `name`; CompileError (at the file) when there is none."""
+        found = next((s for s in self.specs if s.name == name), None)
+        if found is None:
+            raise no_spec_named(name, [s.name for s in self.specs], self.span)
+        return found
 
     def backend(self, name: str) -> BackendBlock | None:
         return next((b for b in self.backends if b.name == name), None)

@@ -15,16 +15,17 @@ from ..diagnostics import CompileError, Span
 from . import ast as A
 from .fold import ROLE_WORDS, Scope, fold, numbers_only
 from .formulas import FormulaRules, check_prop_cycles, resolve_formula
+from .syntax import keywords
 from .system import resolve_system
 from .transform import BackendItem, Declared, HorizonItem, LogicItem, SystemItem
 
-LOGICS = ("ltl", "ltl_ct")
-RESERVED = {
-    "logic", "const", "system", "prop", "spec", "horizon", "backend", "state", "input",
-    "disturbance", "periodic", "in", "true", "false", "implies", "iff", "or", "and", "not",
-    "until", "release", "weak_until", "always", "eventually", "next",
-    "G", "F", "X", "U", "R", "W", "t", "pi", *A.FUNCTIONS,
-}
+LOGICS = A.LOGICS
+
+
+def reserved_words() -> frozenset[str]:
+    """What no declaration may be named: the grammar's keywords, time `t`, `pi` and the
+    functions."""
+    return keywords() | {"t", "pi", *A.FUNCTIONS}
 
 
 def declared_kind(node: object) -> str:
@@ -57,7 +58,7 @@ def check_names(items: tuple) -> dict[str, str]:
     kinds: dict[str, str] = {}
     first: dict[str, Span] = {}
     for name, kind, span in declared_names(items):
-        if name in RESERVED:
+        if name in reserved_words():
             raise CompileError(f"'{name}' is a reserved word and cannot be declared", span,
                                hint="choose another name")
         if name in kinds:
@@ -178,7 +179,7 @@ def resolve_file(declared: tuple, path: str, source: str) -> A.SpecFile:
 
 def spec_rules(logic: str | None) -> FormulaRules:
     return FormulaRules(True, next_allowed=logic != "ltl_ct",
-                        next_error="X (next) is not in the logic ltl_ct")
+                        next_error=A.next_not_in_ltl_ct())
 
 
 def whole_span(path: str, source: str) -> Span:

@@ -66,6 +66,15 @@ def ast_parser() -> tuple[Lark, InlineAst]:
     return lalr(keep_all_tokens=True, transformer=callbacks), callbacks
 
 
+@cache
+def keywords() -> frozenset[str]:
+    """The grammar's keywords: its literal terminals that read as names (`spec`, `G`, ...)."""
+    from lark.lexer import PatternStr
+
+    return frozenset(t.pattern.value for t in ast_parser()[0].terminals
+                     if isinstance(t.pattern, PatternStr) and t.pattern.value.isidentifier())
+
+
 def parse_tree(text: str, file: str, start: str = "start") -> Tree:
     """Parse `text`; any Lark error becomes a CompileError at the offending text."""
     try:

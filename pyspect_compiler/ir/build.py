@@ -19,13 +19,12 @@ from .core import Program, Value
 UNARY = {"not": "tl.not", "G": "tl.always", "F": "tl.eventually", "X": "tl.next"}
 BINARY = {"and": "tl.and", "or": "tl.or", "implies": "tl.implies", "iff": "tl.iff",
           "U": "tl.until", "R": "tl.release", "W": "tl.weak_until"}
-LOGICS = ("ltl", "ltl_ct")
 
 
 def build_program(spec_file: ast.SpecFile, backend: str, logic: str,
                   only: str | None = None) -> Program:
     """The parsed-stage program of `spec_file` (or of its spec `only`)."""
-    specs = spec_file.specs if only is None else (_find_spec(spec_file, only),)
+    specs = spec_file.specs if only is None else (spec_file.spec(only),)
     b = Builder(ctx=None)  # logic level: every direction is exact under the ideal backend
     lowering = _FormulaBuilder(spec_file, b)
     with gc_paused():  # every instruction stays alive: collections would only rescan them
@@ -33,14 +32,6 @@ def build_program(spec_file: ast.SpecFile, backend: str, logic: str,
             b.begin_block(spec.name, logic, backend, spec.span)
             b.end_block(lowering.formula(spec.body))
         return b.program()
-
-
-def _find_spec(spec_file: ast.SpecFile, name: str) -> ast.SpecDecl:
-    for s in spec_file.specs:
-        if s.name == name:
-            return s
-    known = ", ".join(s.name for s in spec_file.specs) or "none"
-    raise CompileError(f"no spec named `{name}`", spec_file.span, hint=f"specs: {known}")
 
 
 def _children(node: ast.Formula) -> tuple[ast.Formula, ...]:

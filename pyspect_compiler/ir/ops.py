@@ -30,7 +30,7 @@ from .rules import Operand, Rule, RuleContext
 __all__ = ["LOGICS", "OPS", "Negation", "OpDef", "Operand", "RuleContext", "is_final_forcing",
            "op", "register_op", "unregister_op"]
 
-# the logic fragments and the time domain each lowers to
+# the time domain each logic fragment (frontend.ast.LOGICS names them) lowers to
 LOGICS = {"ltl_ct": "continuous", "ltl": "discrete"}
 DOMAINS = ("both", "continuous", "discrete")
 

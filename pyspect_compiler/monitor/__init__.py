@@ -39,7 +39,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..diagnostics import CompileError, Span
+from ..diagnostics import Span
 from ..frontend import ast as A
 from .blame import first_failure
 from .evaluate import Evaluation
@@ -94,9 +94,4 @@ def failure(time: float, label: Label) -> Verdict:
 
 
 def find_spec(spec_file: A.SpecFile, name: str) -> A.SpecDecl:
-    for decl in spec_file.specs:
-        if decl.name == name:
-            return decl
-    known = ", ".join(s.name for s in spec_file.specs) or "none"
-    raise CompileError(f"no spec named {name!r}", spec_file.span,
-                       hint=f"specs in this file: {known}")
+    return spec_file.spec(name)

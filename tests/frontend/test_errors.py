@@ -151,7 +151,8 @@ def outside_parse_messages(tmp_path: Path) -> list[str]:
     latin1.write_bytes("prop p = x in [0, 1]; // \xe9".encode("latin-1"))
     attempts = [lambda: parse_file(str(latin1)), lambda: parse_file(str(tmp_path / "none")),
                 lambda: apply_overrides(spec_file, ["hj.grid="]),
-                lambda: apply_overrides(spec_file, ["grid"])]
+                lambda: apply_overrides(spec_file, ["grid"]),
+                lambda: spec_file.spec("nope")]
     return [pytest.raises(CompileError, attempt).value.message for attempt in attempts]
 
 

@@ -14,7 +14,7 @@ from collections.abc import Mapping
 from typing import Any
 
 from ...dynamics.hj_parts import check_hj
-from ...frontend.ast import System
+from ...frontend.ast import System, next_not_in_ltl_ct
 from ..base import EXACT, UNDER, Direction, Registry, SystemProblem, problem_of, realize
 
 REGISTRY = Registry(
@@ -24,8 +24,7 @@ REGISTRY = Registry(
     rules={**realize(EXACT, "box", "halfspace", "universe", "empty", "complement", "intersect",
                      "union"),
            **realize(UNDER, "reach", "rci")},  # the paper's convention for grid solutions
-    unsupported={"tl.next": "X (next) is not in ltl_ct, hj's logic: hj has no pre"
-                            " (use the hz backend)"})
+    unsupported={"tl.next": next_not_in_ltl_ct("hj's") + ": hj has no pre (use the hz backend)"})
 
 
 class HJBackend:
