@@ -22,11 +22,18 @@ def _constant(expr: Expr) -> float:
     return float(expr.value)
 
 
+def reject_disturbances(system: System) -> None:
+    """The one rejection of a disturbance by hz (its linear model has no adversary yet)."""
+    if system.disturbances:
+        d = system.disturbances[0]
+        raise CompileError(f"the hz backend does not support disturbances yet (system"
+                           f" `{system.name}` declares disturbance `{d.name}`)", d.span,
+                           "use the hj backend, or remove the disturbance")
+
+
 def linear_matrices(system: System) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(A, B, c) with rhs = A z + B u + c, as written (continuous or discrete)."""
-    if system.disturbances:
-        raise CompileError("hz does not support disturbances yet", system.disturbances[0].span,
-                           "remove the disturbance or use backend hj")
+    reject_disturbances(system)
     states = [s.name for s in system.states]
     inputs = [u.name for u in system.inputs]
     n, m = len(states), len(inputs)

@@ -16,9 +16,10 @@ from collections.abc import Mapping, Sequence
 
 from ..diagnostics import CompileError
 from ..frontend.ast import BinOp, Expr, Neg, System
+from ..frontend.printer import format_number
 from .interval import Interval, Undefined, interval
 from .symbolic import ONE, affine_decompose, diff, free_vars, simplify
-from .text import format_number, to_text
+from .text import to_text
 
 VERTEX_HINT = ("HJ needs dynamics that are control-affine, or in which each input and "
                "disturbance enters separately and monotonically on its box")

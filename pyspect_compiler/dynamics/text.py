@@ -6,21 +6,14 @@ with ^ right-associative), so a message quotes a term the way a user writes it.
 
 from __future__ import annotations
 
-import math
 from collections.abc import Callable
 
 from ..frontend.ast import BinOp, Call, Expr, Name, Neg, Num, Var
+from ..frontend.printer import format_number
 
 _PREC = {"+": 1, "-": 1, "*": 2, "/": 2, "^": 4}
 _NEG_PREC = 3
 _ATOM_PREC = 5
-
-
-def format_number(value: float) -> str:
-    """`2` for integral values, `0.3` otherwise (shortest round-trip repr)."""
-    if math.isfinite(value) and value == int(value) and abs(value) < 1e15:
-        return str(int(value))
-    return repr(float(value))
 
 
 def _prec(expr: Expr) -> int:

@@ -45,7 +45,9 @@ def format_expr(e: A.Expr, minimum: int = 0) -> str:
 
 
 def format_number(value: float) -> str:
-    """Whole numbers without '.0'; everything else as repr, which round-trips exactly."""
+    """The one number formatter (spec text, the textual IR, messages): whole numbers
+    without '.0', everything else as repr, which round-trips exactly."""
+    value = float(value)
     if value.is_integer() and abs(value) < 1e15:
         return str(int(value))
     return repr(value)

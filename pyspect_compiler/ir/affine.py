@@ -12,6 +12,7 @@ from dataclasses import dataclass
 
 from ..diagnostics import CompileError
 from ..frontend import ast
+from ..frontend.printer import format_number
 
 Coeffs = tuple[tuple[str, float], ...]
 
@@ -107,14 +108,6 @@ def ordered(form: Affine, order: dict[str, int]) -> Affine:
     """The same form with coefficients in declaration order (t last), so equal forms are equal."""
     coeffs = sorted(form.coeffs, key=lambda vc: (order.get(vc[0], len(order)), vc[0]))
     return Affine(tuple(coeffs), form.const)
-
-
-def format_number(x: float) -> str:
-    """Integers without a trailing .0; otherwise the shortest repr that round-trips."""
-    x = float(x)
-    if x.is_integer() and abs(x) < 1e15:
-        return str(int(x))
-    return repr(x)
 
 
 def format_affine(form: Affine) -> str:

@@ -25,7 +25,8 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
-from .affine import Affine, Chain, Interval, format_number, format_predicate, predicate_names
+from ..frontend.printer import format_number
+from .affine import Affine, Chain, Interval, format_predicate, predicate_names
 
 
 def never(value: Any) -> bool:

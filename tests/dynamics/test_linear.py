@@ -95,7 +95,8 @@ def test_disturbance_is_rejected_at_its_declaration() -> None:
                  inputs={"u": (-1, 1)}, dists={"d": (-0.1, 0.1)})
     with pytest.raises(CompileError) as info:
         linear_system(sys, 0.5)
-    assert info.value.message == "hz does not support disturbances yet"
+    assert info.value.message == ("the hz backend does not support disturbances yet (system"
+                                  " `sys` declares disturbance `d`)")
     assert info.value.span == sys.disturbances[0].span == Span(FILE, 2, 1, 2, 10)
 
 

@@ -59,13 +59,7 @@ class HZBackend:
     def system_problem(self, system: System | None) -> SystemProblem | None:
         if system is None:
             return None
-        if system.disturbances:
-            d = system.disturbances[0]
-            return SystemProblem(
-                f"the hz backend does not support disturbances yet (system `{system.name}`"
-                f" declares disturbance `{d.name}`)", d.span,
-                "use the hj backend, or remove the disturbance")
-        return problem_of(linear_matrices, system)  # hz steps linear dynamics
+        return problem_of(linear_matrices, system)  # linear dynamics, no disturbance
 
 
 BACKEND = HZBackend()
