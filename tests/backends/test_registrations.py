@@ -66,3 +66,16 @@ def test_generated_calls_come_from_the_registration():
     assert set(get_backend("hj").registry.calls()) == {
         "box", "halfspace", "universe", "empty", "complement", "intersect", "union", "reach",
         "rci"}
+
+
+def test_option_choices_come_from_the_schema_and_every_one_is_implemented():
+    from pyspect_compiler.backends.hz.capabilities import REDUCTIONS
+    from pyspect_compiler.options import SCHEMA
+
+    assert tuple(REDUCTIONS) == SCHEMA["hz"]["reduction"].choices
+    hz = pytest.importorskip("pyspect_compiler.backends.hz.runtime.context")
+    assert SCHEMA["hz"]["reduction"].choices == hz.REDUCTIONS
+    schemes = pytest.importorskip("pyspect_compiler.backends.hj.runtime.schemes")
+    integrators = pytest.importorskip("pyspect_compiler.backends.hj.runtime.integrators")
+    assert set(schemes.GHOSTS) == set(SCHEMA["hj"]["accuracy"].choices)
+    assert all(callable(integrators.tvd_rk(c)) for c in SCHEMA["hj"]["integrator"].choices)

@@ -17,9 +17,12 @@ from typing import Any
 from ...diagnostics import CompileError
 from ...dynamics.linear import linear_matrices
 from ...frontend.ast import System
+from ...options import SCHEMA
 from ..base import EXACT, UNDER, Direction, Registry, SystemProblem, problem_of, realize
 
-REDUCTIONS = {"exact": EXACT, "none": EXACT, "under": UNDER}
+# the schema's reduction choices, each with the direction it gives pre/until_d/always_d
+REDUCTIONS = {choice: UNDER if choice == "under" else EXACT
+              for choice in SCHEMA["hz"]["reduction"].choices}
 
 
 def _stepping(options: Mapping[str, Any]) -> Direction:

@@ -11,15 +11,15 @@ import jax.numpy as jnp
 import numpy as np
 
 from ....dynamics.model import HJSystem
+from ....options import SCHEMA
 from .grid import Grid
 from .hamiltonian import build_hamiltonian
 from .integrators import INTEGRATORS, cfl_substeps
 from .result import HJResult
-from .schemes import GHOSTS
 from .timefn import sample
 
-ACCURACIES = tuple(GHOSTS)
-DTYPES = ("float32", "float64")
+ACCURACIES = SCHEMA["hj"]["accuracy"].choices  # the option schema names them; GHOSTS has each
+DTYPES = SCHEMA["hj"]["dtype"].choices
 
 
 class HJContext:

@@ -11,7 +11,9 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 
-INTEGRATORS = ("rk1", "rk2", "rk3")
+from ....options import SCHEMA
+
+INTEGRATORS = SCHEMA["hj"]["integrator"].choices  # the option schema names them
 
 Rhs = Callable[[object], object]
 
@@ -20,7 +22,7 @@ def tvd_rk(order: str) -> Callable[[object, Rhs, float], object]:
     """A step V -> V + dt dV/dtau of the given order, rhs(V) = dV/dtau."""
     if order not in INTEGRATORS:
         raise ValueError(f"unknown integrator {order!r}; expected one of {', '.join(INTEGRATORS)}")
-    return {"rk1": _rk1, "rk2": _rk2, "rk3": _rk3}[order]
+    return _STEPS[order]
 
 
 def _rk1(v, rhs: Rhs, dt: float):
@@ -48,3 +50,6 @@ def cfl_substeps(interval: float, cfl_rate: float, cfl: float) -> tuple[int, flo
         return 1, interval  # nothing moves: one step is exact
     steps = max(1, math.ceil(interval * cfl_rate / cfl - 1e-9))
     return steps, interval / steps
+
+
+_STEPS = {"rk1": _rk1, "rk2": _rk2, "rk3": _rk3}  # one per INTEGRATORS choice (a test checks)

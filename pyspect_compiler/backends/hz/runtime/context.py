@@ -12,9 +12,10 @@ from collections.abc import Callable
 import numpy as np
 
 from ....dynamics.model import LinearSystem
+from ....options import SCHEMA
 from .zonotope import HybridZonotope, box_set
 
-REDUCTIONS = ("exact", "none", "under")
+REDUCTIONS = SCHEMA["hz"]["reduction"].choices  # the option schema names them
 
 
 class Tube:
