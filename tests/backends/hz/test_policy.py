@@ -14,6 +14,7 @@ from pyspect_compiler.backends.hz import runtime as rt
 from pyspect_compiler.backends.hz.runtime import policy
 from pyspect_compiler.backends.hz.runtime.inner import inner_polytope, inside_polytope
 from pyspect_compiler.backends.hz.runtime.policy import SteeringError
+from pyspect_compiler.backends.hz.runtime.sets import NotErodible
 from pyspect_compiler.backends.policy import NodeController
 from pyspect_compiler.compiler import compile_spec
 
@@ -27,20 +28,25 @@ P_LO, P_HI = np.array([-50.0, -10.0]), np.array([50.0, 10.0])
 
 @pytest.fixture(scope="module")
 def realized(tmp_path_factory):
+    """spec name -> (its node name, its result). The generated program returns the roots
+    under the spec names, so those name the nodes: the controller reruns the program
+    with eroded predicates (policy.py) and finds its nodes by these names."""
     text = SPEC.read_text().replace("horizon 40;", f"horizon {STEPS * DT:g};")
     assert text != SPEC.read_text()
     path = tmp_path_factory.mktemp("spec") / "double_integrator.spec"
     path.write_text(text)
-    compiled = compile_spec(str(path), "hz")
-    roots = {b.name: "%" + b.root.name for b in compiled.ir.blocks}
-    results = compiled.run()
-    return {spec: (roots[spec], results[spec]) for spec in ("safe", "recur")}
+    results = compile_spec(str(path), "hz").run()
+    return {spec: (spec, results[spec]) for spec in ("safe", "recur")}
+
+
+def _controller(realized, spec: str):
+    node, res = realized[spec]
+    return node, rt.controller(res.ctx, {node: res})
 
 
 @pytest.fixture(scope="module")
 def controllers(realized):
-    return {spec: (node, rt.controller(res.ctx, {node: res})) for spec, (node, res)
-            in realized.items()}
+    return {spec: _controller(realized, spec) for spec in realized}
 
 
 def _bounds(spec: str):
@@ -51,11 +57,13 @@ def _bounds(spec: str):
                           lambda j: P_HI if j == steps else BOX_HI)
 
 
-def _oracle(spec: str, k: int):
-    """The exact LP of 'z_k satisfies the spec over the remaining N - k steps'."""
+def _oracle(spec: str, k: int, erosion: float = 0.0):
+    """The exact LP of 'z_k satisfies the spec over the remaining N - k steps', with
+    every bound moved inwards by `erosion` of the state box's widths."""
     left = STEPS - k
     lo, hi = _bounds(spec)(left)
-    return stay_lp(double_integrator(DT), left, lo, hi)
+    e = erosion * (BOX_HI - BOX_LO)
+    return stay_lp(double_integrator(DT), left, lambda j: lo(j) + e, lambda j: hi(j) - e)
 
 
 def _satisfies(spec: str, k: int, z: np.ndarray) -> bool:
@@ -82,9 +90,10 @@ def _boundary_state(spec: str, direction: np.ndarray, shrink: float) -> np.ndarr
     return shrink * lp_max_ray(Au, Az, rhs, direction) * direction
 
 
-def _first_input_range(spec: str, z: np.ndarray, sense: float) -> float:
+def _first_input_range(spec: str, z: np.ndarray, sense: float, erosion: float = 0.0
+                       ) -> float:
     """min (sense = 1) or max (sense = -1) of u_0 over all feasible input sequences."""
-    Au, Az, rhs = _oracle(spec, 0)
+    Au, Az, rhs = _oracle(spec, 0, erosion)
     cost = np.zeros(Au.shape[1])
     cost[0] = sense
     res = linprog(cost, A_ub=Au, b_ub=rhs - Az @ z, bounds=(-1, 1), method="highs")
@@ -97,7 +106,7 @@ def test_is_a_node_controller(controllers):
     assert isinstance(ctl, NodeController)
     assert ctl.control_period == DT
     np.testing.assert_allclose(ctl.times, np.arange(STEPS + 1) * DT)
-    assert ctl.adversary("%0", 0.0, np.zeros((3, 2)), np.zeros((3, 1))).shape == (3, 0)
+    assert ctl.adversary("safe", 0.0, np.zeros((3, 2)), np.zeros((3, 1))).shape == (3, 0)
 
 
 @pytest.mark.parametrize("spec", ["safe", "recur"])
@@ -134,7 +143,7 @@ def test_steered_states_stay_in_the_tube(controllers, spec):
     trace = np.array(trace)                                   # (N + 1, states, 2)
     x = trace[..., 0]
     # the spec itself, compared exactly as a monitor does: the policy keeps a margin
-    # (policy.SHRINK), so rounding on the boundary cannot decide the verdict
+    # (policy.EROSION), so rounding on the boundary cannot decide the verdict
     if spec == "safe":
         assert np.all(np.abs(x) <= 50)
     else:
@@ -150,12 +159,14 @@ def test_least_norm_input_is_zero_deep_inside(controllers):
 
 
 def test_least_norm_input_matches_the_lp(controllers):
-    """Near the boundary |u_0| is the least over every feasible input sequence."""
+    """Near the boundary |u_0| is the least over every input sequence that keeps the
+    spec with the policy's margin (every bound eroded by policy.EROSION of the box)."""
     node, ctl = controllers["safe"]
+    e = policy.EROSION
     for direction in (np.array([40.0, 6.0]), np.array([-30.0, -9.0]), np.array([45.0, 2.0])):
         z = _boundary_state("safe", direction, 0.999)
         u = ctl.steer(node, 0.0, z[None])[0, 0]
-        lo, hi = _first_input_range("safe", z, 1.0), _first_input_range("safe", z, -1.0)
+        lo, hi = _first_input_range("safe", z, 1.0, e), _first_input_range("safe", z, -1.0, e)
         least = 0.0 if lo <= 0 <= hi else (lo if lo > 0 else hi)
         assert u != 0.0
         assert u == pytest.approx(least, abs=1e-6)
@@ -178,7 +189,7 @@ def test_outside_states_get_no_input(controllers):
     node, ctl = controllers["safe"]
     z = _boundary_state("safe", np.array([40.0, 6.0]), 1.01)
     assert not ctl.inside(node, 0.0, z[None])[0]
-    with pytest.raises(SteeringError, match=r"outside the set of %0 at t = 0"):
+    with pytest.raises(SteeringError, match=r"outside the set of safe at t = 0"):
         ctl.steer(node, 0.0, np.vstack([[0.0, 0.0], z]))
     adm = ctl.admissible(node, 0.0, z)
     assert not adm.inside and adm.empty and np.all(np.isnan(adm.lo))
@@ -227,11 +238,12 @@ def test_pre_lands_in_its_target():
     assert not ctl.inside("%1", 0.0, np.array([[0.0, 0.0]]))[0]
 
 
-def test_a_state_within_the_margin_is_still_steered(controllers, monkeypatch):
+def test_a_state_within_the_margin_is_still_steered(realized, monkeypatch):
     """Within the margin of the boundary steer falls back to the exact set. The real
-    margin (1e-9) is below the solver's tolerance, so the test widens it to 5 %."""
-    monkeypatch.setattr(policy, "SHRINK", 0.05)
-    node, ctl = controllers["safe"]
+    margin (1e-6 of the box) is near the solver's tolerance: the test widens it to 1 %."""
+    monkeypatch.setattr(policy, "EROSION", 0.01)
+    node, ctl = _controller(realized, "safe")
+    assert len(ctl._targets(node, 0)) == 2
     z = _boundary_state("safe", np.array([40.0, 6.0]), 0.999)[None]
     u = ctl.steer(node, 0.0, z)
     assert u[0, 0] == pytest.approx(_first_input_range("safe", z[0], -1.0), abs=1e-6)
@@ -242,7 +254,7 @@ def test_inner_polytope_lies_inside_the_set(realized):
     """The u = 0 certificate (inner.py): every point of the polygon is in S_1 by the exact LP."""
     node, res = realized["safe"]
     S1 = res.value.sets[1]
-    polytope = inner_polytope(S1, policy.SHRINK, (BOX_HI - BOX_LO) / 2, batch=256)
+    polytope = inner_polytope(S1, (BOX_HI - BOX_LO) / 2, batch=256)
     assert polytope is not None
     z = np.random.default_rng(3).uniform(BOX_LO, BOX_HI, size=(300, 2))
     certified = inside_polytope(polytope, z)
@@ -257,8 +269,44 @@ def test_large_batches_coast_without_a_solve_and_get_the_same_inputs(controllers
     z = _inside_states("recur", 40, seed=4)
     assert len(z) >= policy.MIN_BATCH
     fast = ctl.steer(node, 0.0, z)
-    S = ctl._next_set(node, 0)
-    assert ("inner_polytope", policy.SHRINK, 24) in S.cache     # the certificate was used
+    S = ctl._targets(node, 0)[0]                                # the eroded S_1
+    assert ("inner_polytope", 24) in S.cache                    # the certificate was used
     monkeypatch.setattr(policy, "MIN_BATCH", 10 ** 9)
     np.testing.assert_allclose(ctl.steer(node, 0.0, z), fast, atol=1e-9)
     assert np.sum(fast == 0) > 0
+
+
+def test_until_with_binaries_arrives_strictly_inside_its_target():
+    """`safe U home` of specs/discrete_next.spec (an until tube: binaries, MILPs): steered
+    until in home, every trace reaches home and is safe before, compared exactly. The
+    least-norm input arrives on home's boundary; only the eroded tube's margin keeps
+    the solver's tolerance from deciding the verdict."""
+    path = pathlib.Path(__file__).parents[3] / "specs" / "discrete_next.spec"
+    res = compile_spec(str(path), "hz", spec="park").run()["park"]
+    ctl = rt.controller(res.ctx, {"park": res})
+    z = np.random.default_rng(5).uniform([-8, -2], [8, 2], size=(60, 2))
+    z = z[ctl.inside("park", 0, z)][:8]
+    assert len(z) == 8 and res.value.sets[0].ngb > 0
+    home = np.zeros(len(z), dtype=bool)
+    for k in range(res.ctx.steps + 1):
+        home |= (np.abs(z[:, 0]) <= 1) & (np.abs(z[:, 1]) <= 0.5)
+        assert np.all(home | (np.abs(z[:, 0]) <= 8))
+        if home.all() or k == res.ctx.steps:
+            break
+        u = ctl.steer("park", k, z, active=~home)
+        z = np.where(home[:, None], z, ctl.step(k, z, u, np.zeros((len(z), 0)), 1.0))
+    assert home.all()
+
+
+def test_eroded_predicates():
+    """HZContext(erosion=e): boxes, halfspaces and the state box shrink by e of the box."""
+    ctx = rt.HZContext(double_integrator(DT), horizon=DT, erosion=0.01)   # 2 in x, 0.2 in v
+    np.testing.assert_allclose(ctx.state_box.box[0], [-98.0, -9.8])
+    np.testing.assert_allclose(rt.box(ctx, {"x": (-50, 50)}).box[1], [48.0, 9.8])
+    h = rt.halfspace(ctx, {"x": 1.0, "v": -2.0}, 10.0)       # x - 2 v <= 10 - (2 + 0.4)
+    assert rt.HZContext(double_integrator(DT), DT).erode_by.tolist() == [0.0, 0.0]
+    inside = rt.controller(ctx, {"h": h}).inside
+    assert inside("h", 0, np.array([[7.6, 0.0]]))[0]
+    assert not inside("h", 0, np.array([[7.7, 0.0]]))[0]
+    with pytest.raises(NotErodible):
+        rt.complement(ctx, h)

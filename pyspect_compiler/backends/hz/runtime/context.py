@@ -59,7 +59,10 @@ class HZContext:
     """Everything the runtime ops need: dynamics, steps N = round(horizon / dt), options."""
 
     def __init__(self, system: LinearSystem, horizon: float, tubes: bool = True,
-                 reduction: str = "exact", max_generators: int | None = None) -> None:
+                 reduction: str = "exact", max_generators: int | None = None,
+                 erosion: float = 0.0) -> None:
+        """`erosion` > 0 shrinks every predicate (and the state box) by that fraction of
+        the state box's widths: a policy's margin (policy.py), never a reported set."""
         if reduction not in REDUCTIONS:
             raise ValueError(f"reduction must be one of {REDUCTIONS}, got {reduction!r}")
         if reduction == "under" and max_generators is None:
@@ -73,8 +76,10 @@ class HZContext:
         self.A = np.asarray(system.A, dtype=float)
         self.B = np.asarray(system.B, dtype=float).reshape(system.n, -1)
         self.c_sys = np.asarray(system.c, dtype=float).reshape(-1)
-        self.state_box = box_set(np.asarray(system.state_lo, float),
-                                 np.asarray(system.state_hi, float))
+        lo, hi = np.asarray(system.state_lo, float), np.asarray(system.state_hi, float)
+        self.erode_by = float(erosion) * (hi - lo)          # per axis; zero when exact
+        self.state_box = box_set(lo + self.erode_by, hi - self.erode_by)
+        self.program_fn: Callable | None = None     # set by realize: a policy reruns it
         self.input_box = box_set(np.asarray(system.u_lo, float), np.asarray(system.u_hi, float))
         self.pre_cache: dict[int, tuple] = {}     # id(constraint set) -> its precomputed rows
         self._keep: list[HybridZonotope] = []     # keeps cached sets alive (ids stay unique)

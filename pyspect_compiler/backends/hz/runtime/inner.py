@@ -38,22 +38,22 @@ def directions(n: int, scale: np.ndarray, batch: int) -> np.ndarray:
     return unit / scale
 
 
-def inner_polytope(S: HybridZonotope, shrink: float, scale: np.ndarray, batch: int
+def inner_polytope(S: HybridZonotope, scale: np.ndarray, batch: int
                    ) -> tuple[np.ndarray, np.ndarray] | None:
-    """(H, h) with {z : H z + h <= 0} inside S (factors bounded by 1 - shrink), or None
-    when S has binaries, too many dimensions, or no full-dimensional hull."""
+    """(H, h) with {z : H z + h <= 0} inside S, or None when S has binaries, too many
+    dimensions, or no full-dimensional hull."""
     if S.ngb or S.n > MAX_DIM or S.known_empty:
         return None
     dirs = directions(S.n, scale, batch)
-    key = ("inner_polytope", shrink, len(dirs))
+    key = ("inner_polytope", len(dirs))
     if key not in S.cache:
-        S.cache[key] = _build(S, shrink, dirs)
+        S.cache[key] = _build(S, dirs)
     return S.cache[key]
 
 
-def _build(S: HybridZonotope, shrink: float, dirs: np.ndarray):
+def _build(S: HybridZonotope, dirs: np.ndarray):
     A, b, G, c = _factor_system(S)
-    box = np.full(S.ngc, 1.0 - shrink)
+    box = np.ones(S.ngc)
     points = []
     for d in dirs:
         res = solve_equality(-(G.T @ d), A, b, -box, box, np.zeros(S.ngc))

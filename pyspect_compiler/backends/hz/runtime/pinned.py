@@ -29,8 +29,7 @@ class PinnedImage:
     """The problems  G ξ + E y = r,  A ξ = b  over one set S, for many right-hand sides r."""
 
     def __init__(self, S: HybridZonotope, extra: np.ndarray, extra_lo: np.ndarray,
-                 extra_hi: np.ndarray, shrink: float = 0.0) -> None:
-        """`shrink` > 0 bounds the continuous factors by 1 - shrink: a subset of S."""
+                 extra_hi: np.ndarray) -> None:
         A, b, G, c = _factor_system(S)
         extra = np.asarray(extra, dtype=float).reshape(S.n, -1)
         self.n_extra = extra.shape[1]
@@ -39,9 +38,8 @@ class PinnedImage:
                                 format="csr")
         self.offset = c                       # r is measured from S's (0-1 shifted) centre
         self.b = b
-        box = np.full(S.ngc, 1.0 - shrink)
-        self.lo = np.concatenate([extra_lo, -box, np.zeros(S.ngb)])
-        self.hi = np.concatenate([extra_hi, box, np.ones(S.ngb)])
+        self.lo = np.concatenate([extra_lo, -np.ones(S.ngc), np.zeros(S.ngb)])
+        self.hi = np.concatenate([extra_hi, np.ones(S.ngc + S.ngb)])
         self.integrality = np.concatenate([np.zeros(self.n_extra + S.ngc), np.ones(S.ngb)])
 
     def solve(self, rhs: np.ndarray, cost: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

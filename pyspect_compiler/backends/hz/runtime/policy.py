@@ -16,15 +16,17 @@ A `pre` (X T) node's next state must land in T's set, not in its own: its tube
 records T (`Tube.lands_in`).
 
 Margin: a least-norm input puts the next state exactly on the boundary of S_{k+1}
-whenever u = 0 does not suffice, and then rounding (~1e-13) decides whether an
-independent check (the monitor's x <= 50) sees it inside. So steer first solves
-over S_{k+1} with its continuous factors bounded by 1 - SHRINK: a subset of
-S_{k+1} that is itself a Pre chain (the factors of S_{k+1} are those of S_{k+2},
-of C and of the input), so a state steered into it can be steered into the
-shrunk S_{k+2} again, and the trajectory keeps a margin of about SHRINK times
-the generators (5e-8 in x for |x| <= 50 with SHRINK = 1e-9) while its inputs
-differ from the least-norm ones by O(SHRINK). Only states within that margin of
-the boundary fall back to the exact set.
+whenever u = 0 does not suffice, and then rounding (1e-13 on LPs, up to the MILP
+tolerance with binaries) decides whether an independent check (the monitor's
+x <= 50) sees it inside. So the controller realizes the program a second time
+with every predicate and the state box eroded by EROSION of the box's widths
+(HZContext(erosion=...), 2e-4 in x for x in [-100, 100]) and steers into that
+tube first: it is the same construction over smaller predicates, a Pre chain of
+its own, so a state steered into it can be steered into it again and every
+predicate then holds with that margin. States outside the eroded tube (within
+the margin of the boundary) fall back to the exact tube. Inputs differ from the
+least-norm ones by O(EROSION). A program through `complement` (whose eroded
+operand would make it grow) or a controller given bare values keeps no margin.
 """
 
 from __future__ import annotations
@@ -38,8 +40,9 @@ from .context import HZContext, Tube, Value, at_step
 from .inner import inner_polytope, inside_polytope
 from .pinned import PinnedImage, distance, membership, within
 from .result import HZResult
+from .sets import NotErodible
 
-SHRINK = 1e-9
+EROSION = 1e-6
 MIN_BATCH = 32      # states per steer call from which the inner polytope pays (inner.py)
 
 
@@ -63,7 +66,8 @@ class HZController:
         self.u_hi = np.asarray(system.u_hi, dtype=float)
         self.control_period = float(system.dt)
         self.times = np.arange(ctx.steps + 1) * self.control_period
-        self._steering: dict[tuple, tuple] = {}  # (id(S_{k+1}), shrink) -> (S, problem)
+        self._steering: dict[int, tuple] = {}   # id(S_{k+1}) -> (S_{k+1}, its problem)
+        self._eroded: dict[str, Value] | None = None   # built on the first steer
 
     # -- time and sets ---------------------------------------------------------------
     def step_of(self, t: float) -> int:
@@ -82,9 +86,10 @@ class HZController:
         """The hybrid zonotope of `node` at the step of time t."""
         return at_step(self._value(node), self.step_of(t))
 
-    def _next_set(self, node: str, k: int):
-        """S_{k+1} of the tube the next state must enter (T's for a pre node)."""
-        value = self._value(node)
+    def _next_set(self, node: str, k: int, value: Value | None = None):
+        """S_{k+1} of the tube the next state must enter (T's for a pre node); of `value`
+        instead of the node's own when given (its eroded twin)."""
+        value = self._value(node) if value is None else value
         if not isinstance(value, Tube):
             raise ValueError(f"node {node} is a static set, not a tube: there is nothing to "
                              "steer (realize with tubes = true to keep temporal tubes)")
@@ -131,15 +136,20 @@ class HZController:
             return u
         m = len(self.input_names)
         drift = self._drift(z[rows])
-        coast = self._needs_no_input(node, k, drift)
-        y, ok = np.zeros((len(drift), 2 * m)), coast.copy()
-        y[~coast], ok[~coast] = self._steering_problem(node, k, SHRINK).solve(drift[~coast],
-                                                                               np.ones(2 * m))
-        near = ~ok                              # within the margin of the boundary: exact
-        if near.any():
-            y[near], ok[near] = self._steering_problem(node, k).solve(drift[near], np.ones(2 * m))
-        if not ok.all():
-            self._explain_infeasible(node, t, z[rows][~ok])
+        y = np.zeros((len(drift), 2 * m))
+        pending = np.ones(len(drift), dtype=bool)
+        for S in self._targets(node, k):        # the eroded S_{k+1} (margin), then exact
+            idx = np.flatnonzero(pending)
+            coast = self._needs_no_input(S, drift[idx])
+            pending[idx[coast]] = False         # u = 0: y stays 0
+            idx = idx[~coast]
+            if len(idx):
+                y[idx], ok = self._steering_problem(S).solve(drift[idx], np.ones(2 * m))
+                pending[idx[ok]] = False
+            if not pending.any():
+                break
+        if pending.any():
+            self._explain_infeasible(node, t, z[rows][pending])
         u[rows] = np.clip(y[:, :m] - y[:, m:], self.u_lo, self.u_hi)
         return u
 
@@ -156,7 +166,7 @@ class HZController:
         k = self.step_of(t)
         if k >= self.ctx.steps:
             return Admissible(self.input_names, self.u_lo.copy(), self.u_hi.copy())
-        problem = self._steering_problem(node, k)
+        problem = self._steering_problem(self._next_set(node, k))
         eye = np.eye(m)
         costs = np.vstack([np.hstack([eye, -eye]), -np.hstack([eye, -eye])])  # min u_i, max u_i
         y, ok = problem.solve(np.repeat(self._drift(z), 2 * m, axis=0), costs)
@@ -192,32 +202,52 @@ class HZController:
         """A z + c: where the state goes with u = 0."""
         return z @ self.ctx.A.T + self.ctx.c_sys
 
-    def _needs_no_input(self, node: str, k: int, drift: np.ndarray) -> np.ndarray:
-        """(N,) bool: the drift is certified inside the shrunk S_{k+1} (inner.py), so u = 0.
+    def _targets(self, node: str, k: int) -> list:
+        """[eroded S_{k+1}, exact S_{k+1}], or only the exact one without a margin."""
+        exact = self._next_set(node, k)
+        if self._eroded is None:
+            self._eroded = self._realize_eroded()
+        if node not in self._eroded:
+            return [exact]
+        return [self._next_set(node, k, self._eroded[node]), exact]
+
+    def _realize_eroded(self) -> dict[str, Value]:
+        """The kept nodes of the program rerun with eroded predicates (module docstring)."""
+        c = self.ctx
+        if c.program_fn is None or EROSION <= 0:
+            return {}
+        eroded = HZContext(c.system, c.horizon, c.tubes, c.reduction, c.max_generators,
+                           erosion=EROSION)
+        try:
+            values = c.program_fn(eroded)
+        except NotErodible:
+            return {}
+        return {name: _raw_value(values[name]) for name in self._nodes if name in values}
+
+    def _needs_no_input(self, S, drift: np.ndarray) -> np.ndarray:
+        """(N,) bool: the drift is certified inside S (inner.py), so u = 0.
 
         Only for a batch large enough to pay for the inner polytope, and when u = 0 is
         in the input box (otherwise it is not the least-norm input)."""
         none = np.zeros(len(drift), dtype=bool)
         if len(drift) < MIN_BATCH or np.any(self.u_lo > 0) or np.any(self.u_hi < 0):
             return none
-        S = self._next_set(node, k)
         lo, hi = self.ctx.state_box.box
-        polytope = inner_polytope(S, SHRINK, (hi - lo) / 2, len(drift))
+        polytope = inner_polytope(S, (hi - lo) / 2, len(drift))
         return none if polytope is None else inside_polytope(polytope, drift)
 
-    def _steering_problem(self, node: str, k: int, shrink: float = 0.0) -> PinnedImage:
-        """G ξ - B u+ + B u- = A z + c - c_S over S_{k+1}, with u = u+ - u- and ‖u‖₁ = Σ u±.
+    def _steering_problem(self, S) -> PinnedImage:
+        """G ξ - B u+ + B u- = A z + c - c_S over S = S_{k+1}, with u = u+ - u- and
+        ‖u‖₁ = Σ u±.
 
         Splitting u keeps every row an equality (milp.solve_equality): u+ in
         [max(lo, 0), max(hi, 0)], u- in [max(-hi, 0), max(-lo, 0)] spans exactly [lo, hi]."""
-        S = self._next_set(node, k)
-        key = (id(S), shrink)               # keyed by the set: nodes may share a tube
-        if key not in self._steering:
+        if id(S) not in self._steering:     # keyed by the set: nodes may share a tube
             B = self.ctx.B
             lo = np.concatenate([np.maximum(self.u_lo, 0), np.maximum(-self.u_hi, 0)])
             hi = np.concatenate([np.maximum(self.u_hi, 0), np.maximum(-self.u_lo, 0)])
-            self._steering[key] = (S, PinnedImage(S, np.hstack([-B, B]), lo, hi, shrink))
-        return self._steering[key][1]
+            self._steering[id(S)] = (S, PinnedImage(S, np.hstack([-B, B]), lo, hi))
+        return self._steering[id(S)][1]
 
     def _explain_infeasible(self, node: str, t: float, z: np.ndarray) -> None:
         outside = ~self.inside(node, t, z)

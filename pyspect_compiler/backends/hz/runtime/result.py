@@ -121,5 +121,6 @@ def _state_vector(ctx: HZContext, state) -> np.ndarray:
 def realize(ctx: HZContext, program_fn: Callable[[HZContext], Mapping[str, Value]]
             ) -> dict[str, HZResult]:
     """Run a generated program and wrap each named value."""
+    ctx.program_fn = program_fn
     values = program_fn(ctx)
     return {name: HZResult(ctx, value) for name, value in values.items()}

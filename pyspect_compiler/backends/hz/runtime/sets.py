@@ -17,12 +17,18 @@ from .ops import union as union2
 from .zonotope import HybridZonotope, box_set, empty_set
 
 
+class NotErodible(ValueError):
+    """A program whose sets do not shrink with their predicates (policy.py then keeps no
+    margin)."""
+
+
 def box(ctx: HZContext, bounds: dict[str, tuple[float, float]]) -> HybridZonotope:
     """The state box with the named states restricted to [lo, hi]."""
     lo, hi = ctx.state_box.box[0].copy(), ctx.state_box.box[1].copy()
     for name, (a, b) in bounds.items():
         i = ctx.state_index(name)
-        lo[i], hi[i] = max(lo[i], float(a)), min(hi[i], float(b))
+        e = ctx.erode_by[i]
+        lo[i], hi[i] = max(lo[i], float(a) + e), min(hi[i], float(b) - e)
     return box_set(lo, hi)
 
 
@@ -43,6 +49,7 @@ def halfspace(ctx: HZContext, coeffs: dict[str, float], bound: float) -> Value:
             t_coef = float(a)
         else:
             h[ctx.state_index(name)] += float(a)
+    bound = float(bound) - float(np.abs(h) @ ctx.erode_by)     # h·(z + δ) <= b for |δ| <= e
     if t_coef == 0.0:
         return halfspace_intersection(ctx.state_box, h, float(bound))
     dt = ctx.system.dt
@@ -52,6 +59,9 @@ def halfspace(ctx: HZContext, coeffs: dict[str, float], bound: float) -> Value:
 
 def complement(ctx: HZContext, a: Value) -> Value:
     """The state box minus a (its closure: boundaries belong to both sides)."""
+    if np.any(ctx.erode_by):
+        # the complement of an eroded set grows: no eroded program through a complement
+        raise NotErodible("complement")
     return broadcast(ctx, lambda s: complement_in_box(s, ctx.state_box), a)
 
 
