@@ -1,7 +1,7 @@
 """Render a resolved expression as spec text (error messages) or Python (codegen).
 
-Parentheses are minimal for the grammar's precedence (+ - < * / < unary - < ^,
-with ^ right-associative), so a message quotes a term the way a user writes it.
+Parentheses are minimal for the grammar's precedence (read from spec.lark by
+frontend/precedence.py), so a message quotes a term the way a user writes it.
 """
 
 from __future__ import annotations
@@ -9,11 +9,11 @@ from __future__ import annotations
 from collections.abc import Callable
 
 from ..frontend.ast import BinOp, Call, Expr, Name, Neg, Num, Var
-from ..frontend.printer import format_number
+from ..frontend.printer import ARITH_LEVEL, ATOM, NEG, POWER, format_number
 
-_PREC = {"+": 1, "-": 1, "*": 2, "/": 2, "^": 4}
-_NEG_PREC = 3
-_ATOM_PREC = 5
+_PREC = {**ARITH_LEVEL, "^": POWER}  # the grammar's ladder (frontend/precedence.py)
+_NEG_PREC = NEG
+_ATOM_PREC = ATOM
 
 
 def _prec(expr: Expr) -> int:

@@ -7,16 +7,19 @@ import json
 import re
 
 from . import ast as A
+from .precedence import ladder, rank
 
-# Binding strength, loosest first; matches the ladder in grammars/spec.lark.
-IMPLIES, OR, AND, UNTIL, UNARY, COMPARE, SUM, PRODUCT, NEG, POWER, ATOM = range(1, 12)
-
-BINARY_LEVEL = {"implies": IMPLIES, "iff": IMPLIES, "or": OR, "and": AND,
-                "U": UNTIL, "R": UNTIL, "W": UNTIL}
-RIGHT_ASSOC = {"implies", "iff", "U", "R", "W"}
+# Binding strength (1 loosest) and associativity, read from the grammar's ladder.
+_BINARY = {op: lv for lv in ladder() if lv.assoc in ("left", "right") for op in lv.ops}
+_PREFIX = {op: lv for lv in ladder() if lv.assoc == "prefix" for op in lv.ops}
+ARITH_LEVEL = {op: _BINARY[op].rank for op in ("+", "-", "*", "/")}
+BINARY_LEVEL = {op: lv.rank for op, lv in _BINARY.items() if op not in (*ARITH_LEVEL, "^")}
+RIGHT_ASSOC = {op for op, lv in _BINARY.items() if lv.assoc == "right"}
+UNARY, NEG = _PREFIX["not"].rank, _PREFIX["-"].rank
+SUM, POWER, COMPARE, ATOM = (ARITH_LEVEL["+"], _BINARY["^"].rank, rank("comparison"),
+                             ladder()[-1].rank)
 BINARY_TEXT = {"implies": "->", "iff": "<->", "or": "|", "and": "&", "U": "U", "R": "R", "W": "W"}
 UNARY_TEXT = {"not": "!", "G": "G ", "F": "F ", "X": "X "}
-ARITH_LEVEL = {"+": SUM, "-": SUM, "*": PRODUCT, "/": PRODUCT}
 IDENTIFIER = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
 
 

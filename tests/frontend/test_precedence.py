@@ -69,3 +69,15 @@ def test_arithmetic_precedence_in_predicates():
     assert left.op == "-" and left.right == Num(1.0)
     assert left.left.op == "-" and left.left.right == Num(3.0)
     assert left.left.left.left.__class__.__name__ == "Neg"
+
+
+def test_the_ladder_is_read_from_the_grammar():
+    from pyspect_compiler.frontend.precedence import ladder
+
+    levels = {op: (lv.rank, lv.assoc) for lv in ladder() for op in lv.ops}
+    # Spot's order, loosest first: -> <-> (right) < | < & < U R W (right) < unary
+    assert levels["implies"] == levels["iff"] == (1, "right")
+    assert levels["or"] == (2, "left") and levels["and"] == (3, "left")
+    assert levels["U"] == levels["R"] == levels["W"] == (4, "right")
+    assert levels["not"][1] == levels["G"][1] == "prefix"
+    assert [lv.rule for lv in ladder()][-3:] == ["neg", "power", "atom"]
