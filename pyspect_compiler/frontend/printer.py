@@ -5,6 +5,8 @@ from __future__ import annotations
 
 import json
 import re
+from collections.abc import Callable
+from dataclasses import dataclass
 
 from . import ast as A
 from .precedence import ladder, rank
@@ -27,24 +29,58 @@ def wrap(text: str, level: int, minimum: int) -> str:
     return f"({text})" if level < minimum else text
 
 
-def format_expr(e: A.Expr, minimum: int = 0) -> str:
+@dataclass(frozen=True)
+class ExprStyle:
+    """How the one expression printer spells things: spec text, a message, Python source.
+
+    `exact`: parenthesize a right operand of the same level (`a - (b - c)`, and also
+    `a + (b + c)`), so that parsing the text gives back the very AST.
+    """
+
+    op: Callable[[str], str] = lambda op: f" {op} "
+    exact: bool = True
+    name_of: Callable[[str], str] = str
+    call: Callable[[str, list[str]], str] = lambda f, args: f"{f}({', '.join(args)})"
+
+
+SPEC_TEXT = ExprStyle()
+
+
+def expr_level(e: A.Expr) -> int:
+    """The ladder level of an expression's outermost operator (ATOM for a leaf or a call)."""
+    if isinstance(e, A.BinOp):
+        return POWER if e.op == "^" else ARITH_LEVEL[e.op]
+    if isinstance(e, A.Neg) or (isinstance(e, A.Num) and str(e.value).startswith("-")):
+        return NEG
+    return ATOM
+
+
+def render_expr(e: A.Expr, style: ExprStyle = SPEC_TEXT) -> str:
+    """The expression as text in `style`, parenthesized by the grammar's ladder."""
+    def sub(child: A.Expr, parens: bool) -> str:
+        text = render_expr(child, style)
+        return f"({text})" if parens else text
+
     if isinstance(e, A.Num):
         if str(e.value).startswith("-"):  # printed as a negation, which resolution folds back
-            return wrap("-" + format_number(-e.value), NEG, minimum)
+            return "-" + format_number(-e.value)
         return format_number(e.value)
-    if isinstance(e, A.Name):
-        return e.id
-    if isinstance(e, A.Var):
-        return e.name
+    if isinstance(e, A.Name | A.Var):
+        return style.name_of(e.id if isinstance(e, A.Name) else e.name)
     if isinstance(e, A.Neg):
-        return wrap("-" + format_expr(e.operand, NEG), NEG, minimum)
+        return "-" + sub(e.operand, expr_level(e.operand) < NEG)
     if isinstance(e, A.Call):
-        return f"{e.func}({', '.join(format_expr(a) for a in e.args)})"
-    if e.op == "^":
-        return wrap(f"{format_expr(e.left, ATOM)} ^ {format_expr(e.right, NEG)}", POWER, minimum)
-    level = ARITH_LEVEL[e.op]
-    text = f"{format_expr(e.left, level)} {e.op} {format_expr(e.right, level + 1)}"
-    return wrap(text, level, minimum)
+        return style.call(e.func, [render_expr(a, style) for a in e.args])
+    level, left, right = expr_level(e), expr_level(e.left), expr_level(e.right)
+    if e.op == "^":  # right-associative; 2^-x reads back
+        return f"{sub(e.left, left <= level)}{style.op('^')}{sub(e.right, right < NEG)}"
+    same = right == level and (style.exact or e.op in "-/")
+    return f"{sub(e.left, left < level)}{style.op(e.op)}{sub(e.right, right < level or same)}"
+
+
+def format_expr(e: A.Expr, minimum: int = 0) -> str:
+    """Spec text of an expression, parenthesized when its level is below `minimum`."""
+    return wrap(render_expr(e), expr_level(e), minimum)
 
 
 def format_number(value: float) -> str:
