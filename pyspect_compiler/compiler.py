@@ -87,8 +87,44 @@ class Compiled:
             other = compile_spec(self.spec_file, backend, spec=only, allow_over=self.allow_over)
             return other.run(specs=specs)
         from .backends.execute import run_compiled
+        from .backends.policy import offer_policy
 
-        return run_compiled(self, specs, kept=self.kept)
+        realized = run_compiled(self, specs, kept=self.kept)
+        for name, result in realized.results.items():
+            offer_policy(result, lambda name=name: self.policy(name))
+        return realized
+
+    def policy(self, spec: str | None = None) -> Any:
+        """The feedback policy of one accepted spec, callable as policy(t, z, mode=None)
+        -> (u, mode): the program realized keeping the nodes its mode machine reads
+        (docs/semantics.md, "From the set to a controller"). Kept: a second call is free."""
+        from .synthesis import realize_policy
+
+        key = ("policy", spec)
+        if key not in self.kept:
+            self.kept[key] = realize_policy(self, spec)
+        return self.kept[key]
+
+    def simulate(self, spec: str | None = None, *, start: Any = None,
+                 samples: int | None = None, seed: int = 0, disturbance: str = "worst",
+                 inputs: str = "policy") -> Any:
+        """What `pyspect simulate` does: the closed loop from `start` (a state as a mapping
+        or vector, or states (N, n)) or from `samples` states drawn inside the set at t = 0,
+        judged by the monitor; a synthesis.Simulation (.summary(), .save(path))."""
+        import numpy as np
+
+        from .synthesis import sample_inside, simulate
+
+        if (start is None) == (samples is None):
+            raise ValueError("give exactly one of start= and samples=")
+        policy = self.policy(spec)
+        if samples is not None:
+            z0 = sample_inside(policy, samples, seed)
+        elif isinstance(start, Mapping):
+            z0 = policy.state_vector(start)[None]
+        else:
+            z0 = np.atleast_2d(np.asarray(start, dtype=float))
+        return simulate(policy, z0, disturbance, seed, inputs)
 
 
 def compile_spec(source: str | SpecFile, backend: str = "hj", spec: str | None = None,

@@ -73,6 +73,29 @@ def halfspace_bounds(normal: np.ndarray, offset: float, u_lo: np.ndarray,
     return lo, hi
 
 
+class HasPolicy:
+    """What result classes inherit for `result.policy()` (DESIGN §9).
+
+    `compiled.run()` (the API layer, which knows the synthesis layer) hands each
+    result a factory; the runtimes themselves never build policies.
+    """
+
+    _policy_factory = None
+
+    def policy(self):
+        """The feedback policy of the spec this result certifies: callable as
+        policy(t, z, mode=None) -> (u, mode) (a synthesis.Policy)."""
+        if self._policy_factory is None:
+            raise ValueError("this result did not come from compiled.run(): "
+                             "use compiled.policy(spec) for a policy")
+        return self._policy_factory()
+
+
+def offer_policy(result: object, factory) -> None:
+    """Give a (possibly frozen) result its policy factory."""
+    object.__setattr__(result, "_policy_factory", factory)
+
+
 @runtime_checkable
 class NodeController(Protocol):
     """A realized program seen as a TLT: queries and inputs per IR value (see module doc).

@@ -115,3 +115,7 @@ class SetResult(Protocol):
 
     def time_samples(self) -> np.ndarray:
         """The times at which the result holds a set of its own (tube samples, steps)."""
+
+    def policy(self) -> Any:
+        """The spec's feedback policy (t, z, mode) -> (u, mode), for results of
+        compiled.run() (backends/policy.py's HasPolicy)."""

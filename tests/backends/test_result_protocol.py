@@ -36,7 +36,8 @@ def protocol_members() -> dict[str, object]:
 
 def test_the_protocol_has_what_commands_and_plots_need():
     assert set(protocol_members()) == {"draws_over_time", "contains", "inside", "fraction",
-                                       "report", "save", "grid_view", "plane", "time_samples"}
+                                       "report", "save", "grid_view", "plane", "time_samples",
+                                       "policy"}
 
 
 @pytest.mark.parametrize("backend", ["hj", "hz"])

@@ -12,6 +12,7 @@ from typing import Any, ClassVar
 
 import numpy as np
 
+from ...policy import HasPolicy
 from ...result import GridPlane, GridView, Report
 from .grid import Grid
 
@@ -19,7 +20,7 @@ BOUNDARY_WARNING = "warning: the set touches the grid boundary; values there are
 
 
 @dataclass(frozen=True)
-class HJResult:
+class HJResult(HasPolicy):
     """A set's implicit function V (inside is V <= 0) at t = 0, and its tube if time-varying."""
 
     grid: Grid

@@ -9,6 +9,7 @@ from collections.abc import Callable, Mapping, Sequence
 
 import numpy as np
 
+from ...policy import HasPolicy
 from ...result import Polygons, Report
 from .context import HZContext, Tube, Value
 from .milp import contains as hz_contains
@@ -17,7 +18,7 @@ from .reduce import reduce_exact, reduce_under
 from .zonotope import HybridZonotope
 
 
-class HZResult:
+class HZResult(HasPolicy):
     """One realized value: the set at k = 0, and the tube when the value varies in time."""
 
     draws_over_time = False  # every step's picture would be its own polygon computation
