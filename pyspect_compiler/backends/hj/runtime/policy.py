@@ -43,10 +43,8 @@ class HJController:
                        for name, r in nodes.items()}
         self._dtype = ctx.dtype
         field = _Field(grid, float(self.times[-1]))
-        slopes = jax.jit(field.slopes)
-        # ∇V of every node once (n tubes per node): a closed-loop step then reads one
-        # n-vector per cell corner instead of 2n differences
-        self._slopes = {name: slopes(tube) for name, tube in self._tubes.items()}
+        self._slope_fn = jax.jit(field.slopes)
+        self._slope_tubes: dict[str, object] = {}
         dyn = _Dynamics(system)
         self._value = jax.jit(field.value)
         self._steer = jax.jit(lambda g, t, z: dyn.steer(z, field.gradient(g, t, z)))
@@ -62,6 +60,14 @@ class HJController:
             raise KeyError(f"node {node!r} was not realized; have {', '.join(self._tubes)}")
         return self._tubes[node], jnp.asarray(t, self._dtype), jnp.asarray(z, self._dtype)
 
+    def _slopes(self, node: str):
+        """∇V of a steered node, computed once (n tubes): a closed-loop step then reads
+        one n-vector per cell corner instead of 2n differences. Nodes only asked
+        `inside` (a reach's target) never pay for it."""
+        if node not in self._slope_tubes:
+            self._slope_tubes[node] = self._slope_fn(self._tubes[node])
+        return self._slope_tubes[node]
+
     def value(self, node: str, t: float, z: np.ndarray, active=None) -> np.ndarray:
         return np.asarray(self._value(*self._args(node, t, z)), dtype=float)
 
@@ -70,19 +76,19 @@ class HJController:
 
     def steer(self, node: str, t: float, z: np.ndarray, active=None) -> np.ndarray:
         _, t, z = self._args(node, t, z)
-        return np.asarray(self._steer(self._slopes[node], t, z), dtype=float)
+        return np.asarray(self._steer(self._slopes(node), t, z), dtype=float)
 
     def adversary(self, node: str, t: float, z: np.ndarray, u: np.ndarray) -> np.ndarray:
         if not self.dist_names:
             return np.zeros((len(z), 0))
         _, t, z = self._args(node, t, z)
-        return np.asarray(self._adversary(self._slopes[node], t, z,
+        return np.asarray(self._adversary(self._slopes(node), t, z,
                                           jnp.asarray(u, self._dtype)), dtype=float)
 
     def margin(self, node: str, z: np.ndarray) -> np.ndarray:
         """(N,) one cell's Lipschitz margin at t = 0: |∇V| around z's cell × the cell diagonal."""
         _, _, z = self._args(node, 0.0, z)
-        return np.asarray(self._margin(self._slopes[node], z), dtype=float)
+        return np.asarray(self._margin(self._slopes(node), z), dtype=float)
 
     def step(self, t: float, z: np.ndarray, u: np.ndarray, d: np.ndarray,
              dt: float) -> np.ndarray:
@@ -100,7 +106,7 @@ class HJController:
         halfspace cut of the input box; otherwise bounds of a sampled input box.
         """
         tube, tt, zz = self._args(node, t, np.asarray(z, float).reshape(1, -1))
-        parts = self._parts(tube, self._slopes[node], tt, zz)
+        parts = self._parts(tube, self._slopes(node), tt, zz)
         value, grad, rate = (np.asarray(a, float)[0] for a in parts)
         if value > 0.0:
             nan = np.full(len(self.input_names), np.nan)
