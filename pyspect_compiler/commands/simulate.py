@@ -144,4 +144,5 @@ def print_summary(r: dict[str, Any]) -> None:
         print(f"  first failure at t = {f['time']:g}: {f['subformula']} ({f['location']})")
     print(f"  closed loop: {r['steps']} steps of {r['period_s']:.4g} s,"
           f" {r['step_s'] * 1e3:.3g} ms per step ({r['ns_per_trajectory_step']:.0f} ns per"
-          f" trajectory-step); realize {r['realize_s']:.2f} s")
+          f" trajectory-step; the first step {r['first_step_s']:.2f} s); realize"
+          f" {r['realize_s']:.2f} s")

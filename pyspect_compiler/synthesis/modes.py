@@ -128,15 +128,18 @@ def resolve(machine: ModeMachine, ctl: NodeController, t: float, z: np.ndarray,
 
 
 def decide(machine: ModeMachine, ctl: NodeController, t: float, z: np.ndarray,
-           mode: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """(u (N, m), the mode each input was chosen in, the mode for the next decision)."""
+           mode: np.ndarray, steer: bool = True) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(u (N, m), the mode each input was chosen in, the mode for the next decision).
+
+    steer=False leaves every input at rest (0) and only moves the modes."""
     mode = resolve(machine, ctl, t, z, mode)
     u = np.broadcast_to(rest_input(ctl), (len(z), len(ctl.input_names))).copy()
     following = mode.copy()
     for index, m in enumerate(machine.modes):
         here = mode == index
         if m.kind in ("keep", "reach", "next") and here.any():
-            u[here] = ctl.steer(m.node, t, z, active=here)[here]
+            if steer:
+                u[here] = ctl.steer(m.node, t, z, active=here)[here]
             if m.kind == "next":
                 following[here] = m.then
     return u, mode, following

@@ -44,8 +44,9 @@ class Simulation:
     verdicts: list = field(repr=False)
     value0: np.ndarray | None     # hj: the root's value at z0
     margin: np.ndarray | None     # hj: one cell's Lipschitz margin at z0
-    step_s: float                 # wall time per closed-loop step, all N states
+    step_s: float                 # wall time per closed-loop step, all N states (after the 1st)
     disturbance: str = "worst"
+    first_step_s: float = 0.0     # the first step (hj: tracing and compiling for this batch)
 
     @property
     def near_boundary(self) -> np.ndarray:
@@ -67,7 +68,8 @@ class Simulation:
         out = {"spec": self.spec, "backend": self.backend, "trajectories": int(len(self.z)),
                "steps": int(len(self.t) - 1), "disturbance": self.disturbance,
                "satisfied": int(self.satisfied.sum()), "failed": self.failures,
-               "step_s": self.step_s, "ns_per_trajectory_step": self.ns_per_trajectory_step}
+               "step_s": self.step_s, "first_step_s": self.first_step_s,
+               "ns_per_trajectory_step": self.ns_per_trajectory_step}
         if self.margin is not None:
             out["failed_within_margin"] = int(self.near_boundary.sum())
         failed = [v for v in self.verdicts if not v.satisfied]
@@ -125,10 +127,10 @@ def simulate(policy: Policy, z0: np.ndarray, disturbance: str = "worst", seed: i
     rng = np.random.default_rng(seed)
     zs, us, ds = [z], [], []
     mode = policy.initial_modes(len(z))
-    start = time.perf_counter()
+    stamps = [time.perf_counter()]
     for k in range(count):
         t = float(times[k])
-        u, now, mode = decide(machine, ctl, t, z, mode)
+        u, now, mode = decide(machine, ctl, t, z, mode, steer=inputs == "policy")
         if inputs == "zero":
             u = np.broadcast_to(rest_input(ctl), u.shape).copy()
         d = _disturbance(policy, disturbance, rng, t, z, u, now)
@@ -136,7 +138,10 @@ def simulate(policy: Policy, z0: np.ndarray, disturbance: str = "worst", seed: i
         zs.append(z)
         us.append(u)
         ds.append(d)
-    elapsed = time.perf_counter() - start
+        stamps.append(time.perf_counter())
+    # the first step may trace and compile (hj, a new batch size): reported apart
+    first = stamps[1] - stamps[0]
+    later = (stamps[-1] - stamps[1]) / (count - 1) if count > 1 else first
     traj = np.stack(zs, axis=1)
     verdicts = monitor_batch(policy.spec_file, policy.spec, times, traj)
     satisfied = np.array([v.satisfied for v in verdicts], dtype=bool)
@@ -148,7 +153,7 @@ def simulate(policy: Policy, z0: np.ndarray, disturbance: str = "worst", seed: i
                       tuple(ctl.input_names), tuple(ctl.dist_names), times, traj,
                       np.stack(us, axis=1) if us else np.zeros((len(z), 0, m)),
                       np.stack(ds, axis=1) if ds else np.zeros((len(z), 0, nd)),
-                      satisfied, verdicts, value0, margins, elapsed / count, disturbance)
+                      satisfied, verdicts, value0, margins, later, disturbance, first)
 
 
 def _disturbance(policy: Policy, kind: str, rng, t: float, z: np.ndarray, u: np.ndarray,
