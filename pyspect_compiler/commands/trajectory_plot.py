@@ -4,6 +4,8 @@ Two states: the trajectories over the spec's set at t = 0 (black: satisfied,
 red: failed by the monitor). More states: the (x, y) view of the first two
 states, as in the paper's Fig. 5, with obstacles (props the spec negates, such
 as the slow car `d`) drawn at a few times next to the car's position then.
+A trajectory is drawn until its spec is discharged (a reach's static target
+reached): past that the spec does not constrain it.
 """
 
 from __future__ import annotations
@@ -49,11 +51,18 @@ def plot_simulation(sim: Simulation, spec_file: A.SpecFile, root_result, backend
     else:
         dims = (0, 1)
         _obstacles(ax, sim, spec_file, show, pick[0])
-        title = f"{sim.spec}: the (x, y) view, obstacles at the marked times"
+        title = (f"{sim.spec}: the (x, y) view, drawn until the spec is discharged; "
+                 f"{', '.join(show) or 'no props'} at the marked times")
+    ends = sim.discharged_at
     for n in pick:
         color = "black" if sim.satisfied[n] else "tab:red"
-        ax.plot(sim.z[n, :, dims[0]], sim.z[n, :, dims[1]], color=color, lw=0.8, alpha=0.8)
+        end = ends[n] + 1  # past the discharge the spec says nothing: not drawn
+        ax.plot(sim.z[n, :end, dims[0]], sim.z[n, :end, dims[1]], color=color, lw=0.8,
+                alpha=0.8)
         ax.plot(sim.z[n, 0, dims[0]], sim.z[n, 0, dims[1]], "o", color=color, ms=3)
+        if ends[n] < len(sim.t) - 1:  # discharged before the horizon: where and when
+            ax.plot(sim.z[n, ends[n], dims[0]], sim.z[n, ends[n], dims[1]], "*", color=color,
+                    ms=7 if len(pick) == 1 else 4)
     ax.set_xlim(states[dims[0]].lo, states[dims[0]].hi)
     ax.set_ylim(states[dims[1]].lo, states[dims[1]].hi)
     ax.set_xlabel(states[dims[0]].name)
@@ -78,7 +87,7 @@ def _obstacles(ax, sim: Simulation, spec_file: A.SpecFile, show: Sequence[str],
     xs = np.linspace(states[0].lo, states[0].hi, 400)
     ys = np.linspace(states[1].lo, states[1].hi, 120)
     X, Y = np.meshgrid(xs, ys, indexing="ij")
-    indices = np.linspace(0, len(sim.t) - 1, count).astype(int)
+    indices = np.linspace(0, sim.discharged_at[first], count).astype(int)
     shades = np.linspace(0.25, 0.6, count)
     for k, shade in zip(indices, shades, strict=True):
         t = float(sim.t[k])
@@ -92,6 +101,8 @@ def _obstacles(ax, sim: Simulation, spec_file: A.SpecFile, show: Sequence[str],
             if mask.any():
                 ax.contourf(X, Y, mask.astype(float), levels=[0.5, 1.5], colors=["tab:red"],
                             alpha=shade)
+                ax.annotate(f"{name} at {t:.1f}", (X[mask].mean(), Y[mask].mean()),
+                            ha="center", fontsize=7)
         ax.plot(point[0], point[1], "k^", ms=6)
-        ax.annotate(f"t={t:g}", (point[0], point[1]), textcoords="offset points",
+        ax.annotate(f"t={t:.1f}", (point[0], point[1]), textcoords="offset points",
                     xytext=(3, 5), fontsize=7)

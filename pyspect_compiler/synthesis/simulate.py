@@ -22,7 +22,7 @@ from typing import Any
 
 import numpy as np
 
-from .modes import decide, rest_input, worst_disturbance
+from .modes import decide, resolve, rest_input, worst_disturbance
 from .policy import Policy
 
 DISTURBANCES = ("worst", "random", "zero")
@@ -47,6 +47,14 @@ class Simulation:
     step_s: float                 # wall time per closed-loop step, all N states (after the 1st)
     disturbance: str = "worst"
     first_step_s: float = 0.0     # the first step (hj: tracing and compiling for this batch)
+    modes: np.ndarray | None = None  # (N, K) the mode pursued at each sample (0: done)
+
+    @property
+    def discharged_at(self) -> np.ndarray:
+        """(N,) the first sample at which nothing is left to pursue (K - 1 if never):
+        past it, the spec no longer constrains the trajectory (e.g. after F's target)."""
+        done = self.modes == 0
+        return np.where(done.any(axis=1), done.argmax(axis=1), len(self.t) - 1)
 
     @property
     def near_boundary(self) -> np.ndarray:
@@ -79,7 +87,7 @@ class Simulation:
 
     def save(self, path: str) -> None:
         arrays = {"t": self.t, "z": self.z, "u": self.u, "d": self.d,
-                  "satisfied": self.satisfied,
+                  "satisfied": self.satisfied, "mode": self.modes,
                   "state_names": np.array(self.state_names)}
         if self.margin is not None:
             arrays.update(value0=self.value0, margin=self.margin)
@@ -125,7 +133,7 @@ def simulate(policy: Policy, z0: np.ndarray, disturbance: str = "worst", seed: i
     times = np.linspace(0.0, horizon, count + 1)
     period = horizon / count
     rng = np.random.default_rng(seed)
-    zs, us, ds = [z], [], []
+    zs, us, ds, modes = [z], [], [], []
     mode = policy.initial_modes(len(z))
     stamps = [time.perf_counter()]
     for k in range(count):
@@ -138,7 +146,9 @@ def simulate(policy: Policy, z0: np.ndarray, disturbance: str = "worst", seed: i
         zs.append(z)
         us.append(u)
         ds.append(d)
+        modes.append(now)
         stamps.append(time.perf_counter())
+    modes.append(resolve(machine, ctl, float(times[-1]), z, mode))
     # the first step may trace and compile (hj, a new batch size): reported apart
     first = stamps[1] - stamps[0]
     later = (stamps[-1] - stamps[1]) / (count - 1) if count > 1 else first
@@ -153,7 +163,8 @@ def simulate(policy: Policy, z0: np.ndarray, disturbance: str = "worst", seed: i
                       tuple(ctl.input_names), tuple(ctl.dist_names), times, traj,
                       np.stack(us, axis=1) if us else np.zeros((len(z), 0, m)),
                       np.stack(ds, axis=1) if ds else np.zeros((len(z), 0, nd)),
-                      satisfied, verdicts, value0, margins, later, disturbance, first)
+                      satisfied, verdicts, value0, margins, later, disturbance, first,
+                      np.stack(modes, axis=1))
 
 
 def _disturbance(policy: Policy, kind: str, rng, t: float, z: np.ndarray, u: np.ndarray,

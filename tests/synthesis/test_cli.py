@@ -33,12 +33,11 @@ def test_simulate_samples_report_and_save(capsys, tmp_path):
 
 
 def test_simulate_from_one_state_prints_the_verdict(capsys):
-    code = main(["simulate", DI, "--spec", "safe", "--backend", "hj", "--from", "x=0,v=0",
-                 *SMALL])
+    code = main(["simulate", DI, "--spec", "safe", "--backend", "hz", "--from", "x=0,v=0"])
     out = capsys.readouterr().out
     assert code == 0
-    assert "safe: hj, from x=0,v=0, disturbance worst" in out
-    assert "monitor: 1 satisfied, 0 failed" in out
+    assert "safe: hz, from x=0,v=0, disturbance worst" in out
+    assert "monitor: 1 satisfied, 0 failed\n" in out   # hz: no grid margin to report
 
 
 def test_simulate_from_outside_says_so_and_fails(capsys):
@@ -65,22 +64,25 @@ def test_simulate_bad_flags(capsys, argv, message):
     assert message in capsys.readouterr().err
 
 
-def test_controls_deep_inside_and_on_the_boundary_agree_across_backends(capsys):
+def test_controls_deep_inside_every_input_is_admissible(policies):
+    for backend in ("hj", "hz"):
+        adm = policies(DI, "safe", backend).admissible({"x": 0.0, "v": 0.0})
+        assert adm.inside and (adm.lo[0], adm.hi[0]) == (-1.0, 1.0), backend
+
+
+def test_controls_on_the_boundary_only_brake_on_both_backends(capsys):
     # (45, 3) is just inside both sets (hj 41x41, hz dt = 0.5): 45 + 9/2 = 49.5 <= 50
     answers = {}
     for backend in ("hj", "hz"):
-        for at in ("x=0,v=0", "x=45,v=3"):
-            code, (r,) = _json(capsys, "controls", DI, "--spec", "safe", "--backend", backend,
-                               "--at", at, "--json", *SMALL)
-            assert code == 0 and r["inside"]
-            answers[backend, at] = r["bounds"]["u"]
-    for backend in ("hj", "hz"):
-        assert answers[backend, "x=0,v=0"] == [-1.0, 1.0]       # every input admissible
-        lo, hi = answers[backend, "x=45,v=3"]
-        assert lo == -1.0 and hi < 0.0                          # braking only, one-sided
-    code, (r,) = _json(capsys, "controls", DI, "--spec", "safe", "--backend", "hj", "--at",
-                       "x=45,v=3", "--json", *SMALL)
-    assert r["halfspace"]["normal"]["u"] > 0
+        code, (r,) = _json(capsys, "controls", DI, "--spec", "safe", "--backend", backend,
+                           "--at", "x=45,v=3", "--json", *SMALL)
+        assert code == 0 and r["inside"]
+        answers[backend] = r
+    for backend, r in answers.items():
+        lo, hi = r["bounds"]["u"]
+        assert lo == -1.0 and hi < 0.0, backend                # braking only, one-sided
+    assert answers["hj"]["halfspace"]["normal"]["u"] > 0     # u <= offset / a
+    assert answers["hz"]["halfspace"] is None                # hz: bounds of the polytope
 
 
 def test_controls_outside_and_bad_time(capsys):
@@ -93,14 +95,16 @@ def test_controls_outside_and_bad_time(capsys):
 
 def test_emitted_policy_runs_on_its_own(tmp_path, policies):
     prog = tmp_path / "prog.py"
-    assert main(["emit", DI, "--backend", "hj", "--spec", "safe", "--policy", "-o", str(prog),
-                 *SMALL]) == 0
+    assert main(["emit", DI, "--backend", "hz", "--spec", "safe", "--policy", "-o",
+                 str(prog)]) == 0
     states = [[0.0, 0.0], [45.0, 3.0], [-30.0, -6.0], [12.0, 4.5]]
     script = ("import json, sys; sys.path.insert(0, sys.argv[1]); import prog; "
-              f"u, m = prog.control(2.0, {states!r}, 1); print(json.dumps(u.tolist()))")
+              f"u, m = prog.control(2.0, {states!r}, prog.START_MODE); "
+              "print(json.dumps(u.tolist()))")
     out = subprocess.run([sys.executable, "-c", script, str(tmp_path)], capture_output=True,
                          text=True, check=True).stdout
-    api, _ = policies(DI, "safe")(2.0, np.array(states), 1)
+    policy = policies(DI, "safe", "hz")
+    api, _ = policy(2.0, np.array(states), policy.machine.start)
     np.testing.assert_array_equal(np.array(json.loads(out)), api)
 
 

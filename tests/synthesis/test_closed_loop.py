@@ -24,6 +24,9 @@ def test_hj_policy_satisfies_the_spec(policies, path, spec, count):
     assert sim.failures == 0, sim.summary()
     assert sim.z.shape == (count, len(sim.t), len(sim.state_names))
     assert sim.t[-1] == pytest.approx(float(policy.spec_file.horizon))
+    if policy.machine.modes[policy.machine.start].kind == "reach":
+        # every trajectory reached its static target: the mode machine discharged it
+        assert (sim.modes[:, -1] == 0).all() and (sim.discharged_at < len(sim.t) - 1).all()
 
 
 @pytest.mark.parametrize("path, spec, count", HZ_CASES)
