@@ -11,10 +11,9 @@ HJ_CASES = [("specs/double_integrator.spec", "safe", 60), ("specs/double_integra
             "recur", 60), ("specs/disturbed.spec", "safe", 60),
             ("specs/dubins_reach_avoid.spec", "reach_avoid", 40),
             ("specs/overtaking.spec", "task", 20)]
-# park and settle (until on hz) arrive on their target's boundary within the LP tolerance
-# (1e-9 outside, which the exact monitor fails): pending the hz policy's margin
 HZ_CASES = [("specs/double_integrator.spec", "safe", 6), ("specs/double_integrator.spec",
-            "recur", 6), ("specs/discrete_next.spec", "two_steps", 20)]
+            "recur", 6), ("specs/discrete_next.spec", "two_steps", 20),
+            ("specs/discrete_next.spec", "park", 6), ("specs/discrete_next.spec", "settle", 6)]
 
 
 @pytest.mark.parametrize("path, spec, count", HJ_CASES)
