@@ -5,8 +5,10 @@ integrator about 88 % of them): their drift A z + c already lies in S_{k+1}.
 For a set without binaries (convex), the convex hull of points of S is inside
 S; the points taken are support points (one LP each, in M fixed directions), so
 the hull is an inner polytope of S, and a drift inside it needs no solve: u = 0
-is feasible and has the least norm. The hull costs M LPs once per set, so it is
-built only for batches of at least M states, where it pays for itself.
+is feasible and has the least norm. The hull costs M LPs once per set (a support
+LP costs about 1.8 steering LPs: 24 directions cost about 43 steering solves and
+certify 55-80 % of the states), so it is built only for large batches
+(policy.MIN_BATCH) and with more directions for the largest.
 """
 
 from __future__ import annotations
@@ -24,14 +26,14 @@ _FEASIBLE = 0
 
 
 def directions(n: int, scale: np.ndarray, batch: int) -> np.ndarray:
-    """(M, n): in the plane 24 angles, or 96 for a batch of 256 states or more (the
+    """(M, n): in the plane 24 angles, or 96 for a batch of 512 states or more (the
     polygon then certifies about 9 in 10 of the coasting states on G p, 24 angles 6 in
     10); else every nonzero vector of {-1, 0, 1}^n. Each axis is scaled by the state
     box so the points spread over the set's extent."""
     if n == 1:
         unit = np.array([[1.0], [-1.0]])
     elif n == 2:
-        angles = np.linspace(0.0, 2 * np.pi, 96 if batch >= 256 else 24, endpoint=False)
+        angles = np.linspace(0.0, 2 * np.pi, 96 if batch >= 512 else 24, endpoint=False)
         unit = np.column_stack([np.cos(angles), np.sin(angles)])
     else:
         unit = np.array([d for d in itertools.product((-1.0, 0.0, 1.0), repeat=n) if any(d)])

@@ -43,7 +43,7 @@ from .result import HZResult
 from .sets import NotErodible
 
 EROSION = 1e-6
-MIN_BATCH = 32      # states per steer call from which the inner polytope pays (inner.py)
+MIN_BATCH = 96      # states per steer call from which the inner polytope pays (inner.py)
 
 
 class SteeringError(ValueError):
