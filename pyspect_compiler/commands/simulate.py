@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import pathlib
 import sys
 from typing import Any
 
@@ -63,6 +64,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 def run(args: argparse.Namespace) -> int:
     compiled, _ = compile_for(args, args.backend)
     names = requested(compiled, args)
+    for flag, path in (("--save", args.save), ("--plot", args.plot)):
+        if path and not pathlib.Path(path).resolve().parent.is_dir():
+            raise CompileError(f"{flag} {path}: no such directory", None,
+                               hint="create the directory first, or write elsewhere")
     if args.start is not None:  # a bad state is an error before anything is solved
         full_state(args.start, tuple(s.name for s in compiled.spec_file.system.states), "--from")
     status = 0
@@ -75,7 +80,12 @@ def run(args: argparse.Namespace) -> int:
             continue
         policy = realize_policy(compiled, name)
         z0 = initial_states(policy, args)
-        sim = simulate(policy, z0, args.disturbance, args.seed)
+        try:
+            sim = simulate(policy, z0, args.disturbance, args.seed)
+        except ValueError as err:  # a backend whose policy cannot steer from outside (hz)
+            raise CompileError(f"{name}: {err}", None,
+                               hint="start inside the set (check with pyspect run --at)"
+                               ) from None
         report = summary(sim, policy, args)
         print(json.dumps(report)) if args.json else print_summary(report)
         if args.save:

@@ -55,6 +55,7 @@ def test_simulate_from_outside_says_so_and_fails(capsys):
     (["--from", "x=0,w=1"], "bad --from entry 'w=1'"),
     (["--from", "x=0,v=0", "--samples", "3"], "not allowed with argument"),
     (["--samples", "3", "--disturbance", "strong"], "invalid choice: 'strong'"),
+    (["--samples", "3", "--save", "/no/such/dir/t.npz"], "--save /no/such/dir/t.npz: no such"),
 ])
 def test_simulate_bad_flags(capsys, argv, message):
     with pytest.raises(SystemExit) as exit_info:
@@ -62,6 +63,13 @@ def test_simulate_bad_flags(capsys, argv, message):
         raise SystemExit(code)
     assert exit_info.value.code == 2
     assert message in capsys.readouterr().err
+
+
+def test_simulate_hz_from_outside_is_an_error_not_a_traceback(capsys):
+    code = main(["simulate", DI, "--spec", "safe", "--backend", "hz", "--from", "x=49,v=9"])
+    err = capsys.readouterr().err
+    assert code == 2 and "Traceback" not in err
+    assert "safe: the state (x=49, v=9) is outside the set" in err
 
 
 def test_controls_deep_inside_every_input_is_admissible(policies):
