@@ -46,7 +46,10 @@ def plot_simulation(sim: Simulation, spec_file: A.SpecFile, root_result, backend
     pick = np.linspace(0, len(sim.z) - 1, min(MAX_DRAWN, len(sim.z))).astype(int)
     if len(states) == 2:
         dims, fixed = parse_slice(None, spec_file)
-        _draw(ax, root_result.plane(0.0, dims, fixed), color_of(backend))
+        try:
+            _draw(ax, root_result.plane(0.0, dims, fixed), color_of(backend))
+        except ValueError as err:  # e.g. an hz set with too many binaries to enumerate
+            ax.text(0.02, 0.02, f"set not drawn: {err}", transform=ax.transAxes, fontsize=7)
         title = f"{sim.spec}: {len(sim.z)} closed-loop trajectories over the set at t = 0"
     else:
         dims = (0, 1)
@@ -89,20 +92,28 @@ def _obstacles(ax, sim: Simulation, spec_file: A.SpecFile, show: Sequence[str],
     X, Y = np.meshgrid(xs, ys, indexing="ij")
     indices = np.linspace(0, sim.discharged_at[first], count).astype(int)
     shades = np.linspace(0.25, 0.6, count)
-    for k, shade in zip(indices, shades, strict=True):
-        t = float(sim.t[k])
-        point = sim.z[first, k]
-        values = np.broadcast_to(point, (X.size, len(states))).copy()
+    index = {s.name: i for i, s in enumerate(states)}
+    masks: dict[str, list[np.ndarray]] = {name: [] for name in show}
+    for k in indices:
+        values = np.broadcast_to(sim.z[first, k], (X.size, len(states))).copy()
         values[:, 0], values[:, 1] = X.ravel(), Y.ravel()
-        trace = Trace(np.array([t]), values[:, None, :], np.ones((X.size, 1), bool),
-                      {s.name: i for i, s in enumerate(states)})
+        trace = Trace(np.array([float(sim.t[k])]), values[:, None, :],
+                      np.ones((X.size, 1), bool), index)
         for name in show:
-            mask = holds(A.PropRef(name), False, trace, props)[:, 0].reshape(X.shape)
+            masks[name].append(holds(A.PropRef(name), False, trace, props)[:, 0]
+                               .reshape(X.shape))
+    for name, per_time in masks.items():
+        moving = any(not np.array_equal(m, per_time[0]) for m in per_time)
+        for k, shade, mask in zip(indices, shades, per_time, strict=True):
             if mask.any():
                 ax.contourf(X, Y, mask.astype(float), levels=[0.5, 1.5], colors=["tab:red"],
-                            alpha=shade)
-                ax.annotate(f"{name} at {t:.1f}", (X[mask].mean(), Y[mask].mean()),
-                            ha="center", fontsize=7)
+                            alpha=shade if moving else 0.6)
+                label = f"{name} at {float(sim.t[k]):.1f}" if moving else name
+                ax.annotate(label, (X[mask].mean(), Y[mask].mean()), ha="center", fontsize=7)
+            if not moving:
+                break  # a prop that does not move is drawn once, untimed
+    for k in indices:
+        point = sim.z[first, k]
         ax.plot(point[0], point[1], "k^", ms=6)
-        ax.annotate(f"t={t:.1f}", (point[0], point[1]), textcoords="offset points",
-                    xytext=(3, 5), fontsize=7)
+        ax.annotate(f"t={float(sim.t[k]):.1f}", (point[0], point[1]),
+                    textcoords="offset points", xytext=(3, 5), fontsize=7)
