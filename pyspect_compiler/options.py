@@ -27,7 +27,8 @@ class Option(Protocol):
 
 @dataclass(frozen=True)
 class OptionSpec:
-    """kind: "int", "float", "bool", "choice" or "int_list" (one int per state)."""
+    """kind: "int", "float", "bool", "choice", "int_list" (one int per state),
+    "devices" (an integer >= 1 or `all`) or "states" (a list of state names)."""
 
     kind: str
     default: OptionValue | None  # None for "int_list": the per-state default below
@@ -52,6 +53,11 @@ SCHEMA: dict[str, dict[str, OptionSpec]] = {
         "cfl": OptionSpec("float", 0.75, minimum=0.0, doc="CFL number of the time step"),
         "dtype": OptionSpec("choice", "float32", ("float32", "float64"), static=True,
                             doc="array precision"),
+        "devices": OptionSpec("devices", 1, minimum=1,
+                              doc="devices the grid is split over (`all`: every one JAX sees)"),
+        "shard": OptionSpec("states", None,
+                            doc="the state whose grid axis is split over the devices "
+                                "(default: the largest non-periodic one)"),
     },
     "hz": {
         "dt": OptionSpec("float", 0.5, minimum=0.0, doc="time step of the discretization (s)"),
@@ -72,18 +78,26 @@ def check_backend_name(name: str, span: Span | None = None) -> None:
                            hint="valid backends: " + ", ".join(BACKENDS))
 
 
-def check_option(backend: str, option: Option, key_span: Span, n_states: int | None) -> None:
+def check_option(backend: str, option: Option, key_span: Span, n_states: int | None,
+                 states: tuple[str, ...] | None = None) -> None:
     """Raise a CompileError unless `option` is a valid option of `backend`."""
     schema = SCHEMA[backend]
     if option.key not in schema:
         raise CompileError(f"unknown option '{option.key}' for backend {backend}", key_span,
                            hint="valid keys: " + ", ".join(schema))
-    normalize(schema[option.key], option, n_states)
+    normalize(schema[option.key], option, n_states, states)
 
 
-def normalize(spec: OptionSpec, option: Option, n_states: int | None) -> OptionValue:
-    """The option's value in its canonical Python type; CompileError when it has the wrong one."""
+def normalize(spec: OptionSpec, option: Option, n_states: int | None,
+              states: tuple[str, ...] | None = None) -> OptionValue:
+    """The option's value in its canonical Python type; CompileError when it has the wrong one.
+
+    `states` (the system's state names, when known) checks a "states" option's names."""
     value, where = option.value, f"option '{option.key}'"
+    if spec.kind == "devices":
+        return normalize_devices(option, spec.minimum)
+    if spec.kind == "states":
+        return normalize_states(option, states)
     if spec.kind == "int_list":
         items = value if isinstance(value, tuple) else (value,)
         if not items or not all(is_int(v) for v in items):
@@ -111,6 +125,25 @@ def normalize(spec: OptionSpec, option: Option, n_states: int | None) -> OptionV
     return value
 
 
+def normalize_devices(option: Option, minimum: float) -> int | str:
+    if option.value == "all" or (is_int(option.value) and option.value >= minimum):
+        return option.value
+    raise type_error(option, f"option '{option.key}' needs an integer >= {minimum:g} or `all`",
+                     f"write e.g. `{option.key} = 4;` or `{option.key} = all;`")
+
+
+def normalize_states(option: Option, states: tuple[str, ...] | None) -> tuple[str, ...]:
+    """`[x]` or `x` -> ("x",): one state (a grid is split along one axis)."""
+    items = option.value if isinstance(option.value, tuple) else (option.value,)
+    hint = f"write e.g. `{option.key} = [{states[0] if states else 'x'}];`"
+    if len(items) != 1 or not isinstance(items[0], str):
+        raise type_error(option, f"option '{option.key}' needs one state name in a list", hint)
+    if states is not None and items[0] not in states:
+        raise type_error(option, f"option '{option.key}': no state named {items[0]!r}",
+                         "states: " + ", ".join(states))
+    return items
+
+
 def is_int(value: object) -> bool:
     return isinstance(value, int) and not isinstance(value, bool)
 
@@ -132,6 +165,8 @@ def example(key: str) -> str:
                 return "[91, 91]"
             if spec.kind == "bool":
                 return "true"
+            if spec.kind == "states":
+                return "[x]"
             return str(spec.default)
     return "..."
 

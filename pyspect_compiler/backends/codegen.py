@@ -111,6 +111,8 @@ def main(argv=None):
     parser.add_argument("--out", help="save the result (.npz); several specs: OUT_<spec>.npz")
     args = parser.parse_args(argv)
     results = realize(print_progress)
+    if not rt.is_lead():  # several processes (jax.distributed): process 0 prints and saves
+        return
     for name, result in results.items():
         print(f"{name}: {summary(result)}")
         if args.out:

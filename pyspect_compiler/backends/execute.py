@@ -62,6 +62,8 @@ class Realized:
     realize_s: float  # solving, without the backend's own compilation
     source: str
     backend_setup_s: float = 0.0  # importing the runtime; hj: tracing + XLA compilation
+    lead: bool = True  # False in every process but 0 of a jax.distributed run: it stays quiet
+    memory: Any = None  # hj: the pre-flight MemoryEstimate (per device), see resources.py
 
     def __getitem__(self, spec: str) -> Any:
         return self.results[spec]
@@ -111,4 +113,5 @@ def run_compiled(compiled: Any, specs: Sequence[str] | None = None,
     done = time.perf_counter()
     xla = float(getattr(ctx, "xla_compile_s", 0.0))
     setup = loaded - emitted + xla
-    return Realized(dict(results), emitted - start, done - loaded - xla, source, setup)
+    return Realized(dict(results), emitted - start, done - loaded - xla, source, setup,
+                    module.rt.is_lead(), memory)

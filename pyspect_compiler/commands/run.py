@@ -22,6 +22,7 @@ from typing import Any
 from ..backends.execute import no_such_spec, run_compiled
 from ..backends.hj.cache import enable_compilation_cache
 from ..backends.result import Report, SetResult
+from ..backends.resources import format_bytes
 from ..compiler import Compiled, compile_spec
 from ..diagnostics import CompileError, Span
 from ..frontend import parse_file
@@ -123,10 +124,14 @@ def requested(compiled: Compiled, args: argparse.Namespace) -> list[str]:
 def timings(compile_s: float, realized: Any) -> dict[str, float]:
     """compile_s: our front end, passes, check and code generation; setup_s: the backend's
     own start (importing its runtime; hj: tracing and XLA compilation); realize_s: solving."""
-    return {"compile_s": compile_s + (realized.emit_s if realized else 0.0),
-            "setup_s": realized.backend_setup_s if realized else 0.0,
-            "realize_s": realized.realize_s if realized else 0.0,
-            "peak_mem_mb": peak_memory_mb()}
+    out = {"compile_s": compile_s + (realized.emit_s if realized else 0.0),
+           "setup_s": realized.backend_setup_s if realized else 0.0,
+           "realize_s": realized.realize_s if realized else 0.0,
+           "peak_mem_mb": peak_memory_mb()}
+    if realized is not None and realized.memory is not None:  # hj's pre-flight, per device
+        out["devices"] = realized.memory.devices
+        out["estimate_mb_per_device"] = realized.memory.per_device / 1e6
+    return out
 
 
 def peak_memory_mb() -> float:
@@ -171,6 +176,9 @@ def print_report(r: dict, sized: Report | None) -> None:
     print(f"  compile {r['compile_s']:.3f} s, backend setup {r['setup_s']:.3f} s,"
           f" realize {r['realize_s']:.3f} s,"
           f" peak memory {r['peak_mem_mb']:.0f} MB")
+    if "devices" in r:
+        where = "one device" if r["devices"] == 1 else f"each of {r['devices']} devices"
+        print(f"  memory estimate {format_bytes(r['estimate_mb_per_device'] * 1e6)} on {where}")
     for line in sized.lines if sized else ():
         print(f"  {line}")
     if r["fraction"] is not None:
@@ -206,6 +214,9 @@ def run(args: argparse.Namespace) -> int:
     shown = [b.name for b in compiled.ir.blocks if b.name.startswith(SHOW)]
     realized = (run_compiled(compiled, accepted + shown, progress_printer())
                 if accepted else None)
+    status = 0 if len(accepted) == len(names) else 2
+    if realized is not None and not realized.lead:
+        return status  # a jax.distributed run: process 0 alone prints, saves and plots
     timing = timings(compile_s, realized)
     reports = []
     for name in names:
@@ -221,7 +232,7 @@ def run(args: argparse.Namespace) -> int:
         results = {n: r for n, r in realized.results.items() if not n.startswith(SHOW)}
         extras = {n[len(SHOW):]: r for n, r in realized.results.items() if n.startswith(SHOW)}
         write_plots(compiled, results, args, extras)
-    return 0 if len(accepted) == len(names) else 2
+    return status
 
 
 def write_plots(compiled: Compiled, results: dict, args: argparse.Namespace,

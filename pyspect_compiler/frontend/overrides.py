@@ -23,13 +23,13 @@ from .ast import BackendBlock, Option, OptionValue, SpecFile
 def backend_options(spec_file: SpecFile, backend: str) -> dict[str, OptionValue]:
     """Every option of `backend`: the spec's values over the defaults, normalized."""
     schema = SCHEMA[backend]
-    n_states = len(spec_file.system.states) if spec_file.system else None
+    n_states, states = state_counts(spec_file)
     block = spec_file.backend(backend)
     given = {o.key: o for o in block.options} if block else {}
     out: dict[str, OptionValue] = {}
     for key, spec in schema.items():
         if key in given:
-            out[key] = normalize(spec, given[key], n_states)
+            out[key] = normalize(spec, given[key], n_states, states)
         elif spec.kind == "int_list":
             out[key] = (DEFAULT_GRID_POINTS,) * (n_states or 0)
         else:
@@ -37,9 +37,16 @@ def backend_options(spec_file: SpecFile, backend: str) -> dict[str, OptionValue]
     return out
 
 
+def state_counts(spec_file: SpecFile) -> tuple[int | None, tuple[str, ...] | None]:
+    """(number of states, their names), both None without a system."""
+    if spec_file.system is None:
+        return None, None
+    return len(spec_file.system.states), tuple(s.name for s in spec_file.system.states)
+
+
 def apply_overrides(spec_file: SpecFile, overrides: list[str]) -> SpecFile:
     """The spec with each `backend.key=value` (the CLI's --set) replacing or adding an option."""
-    n_states = len(spec_file.system.states) if spec_file.system else None
+    n_states, states = state_counts(spec_file)
     blocks = {b.name: b for b in spec_file.backends}
     for text in overrides:
         backend, key, value_text, key_span, value_span = split_override(text)
@@ -49,7 +56,7 @@ def apply_overrides(spec_file: SpecFile, overrides: list[str]) -> SpecFile:
                                hint=f"write e.g. --set {backend}.{key}={example(key)}")
         value = parse_override_value(text, len(text) - len(value_text))
         option = Option(key, value, value_span)
-        check_option(backend, option, key_span, n_states)
+        check_option(backend, option, key_span, n_states, states)
         block = blocks.get(backend, BackendBlock(backend, (), key_span))
         kept = tuple(o for o in block.options if o.key != key)
         blocks[backend] = replace(block, options=kept + (option,))

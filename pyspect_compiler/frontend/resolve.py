@@ -132,6 +132,7 @@ def resolve_horizon(item: HorizonItem | None, scope: Scope,
 
 def resolve_backends(items: tuple, system: A.System | None) -> tuple[A.BackendBlock, ...]:
     n_states = len(system.states) if system else None
+    states = tuple(s.name for s in system.states) if system else None
     seen: set[str] = set()
     out = []
     for item in (i for i in items if isinstance(i, BackendItem)):
@@ -146,7 +147,7 @@ def resolve_backends(items: tuple, system: A.System | None) -> tuple[A.BackendBl
                 raise CompileError(f"duplicate option '{option.key}'", key_span,
                                    hint="give each option once")
             keys.add(option.key)
-            backend_schema.check_option(item.name, option, key_span, n_states)
+            backend_schema.check_option(item.name, option, key_span, n_states, states)
         out.append(A.BackendBlock(item.name, tuple(o for o, _ in item.options), item.span))
     return tuple(out)
 

@@ -14,8 +14,9 @@ from ...dynamics.hj_parts import affine_parts, hj_rhs
 from ...dynamics.text import to_python
 from ...frontend.ast import Expr, SpecFile, System
 from ..codegen import literal, py_name, unpack
+from .layout import describe, shard_axis
 
-RUNTIME_OPTIONS = ("grid", "accuracy", "integrator", "time_samples", "cfl", "dtype")
+RUNTIME_OPTIONS = ("grid", "accuracy", "integrator", "time_samples", "cfl", "dtype", "devices")
 
 
 def _expr(e: Expr) -> str:
@@ -60,11 +61,21 @@ def _bounds(decls) -> str:
     return f"np.array([{lo}], dtype=float), np.array([{hi}], dtype=float)"
 
 
+def _layout(system: System, options: Mapping[str, Any]) -> tuple[str, str]:
+    """(the state the grid is split along, a comment saying how it is laid out)."""
+    names = [s.name for s in system.states]
+    shape = options.get("grid") or ()
+    periodic = [bool(s.periodic) for s in system.states]
+    axis = shard_axis(names, shape, periodic, options.get("shard"))
+    return axis, describe(names, shape, options.get("devices", 1), axis)
+
+
 def prelude(spec_file: SpecFile, options: Mapping[str, Any]) -> str:
     system, horizon = spec_file.system, spec_file.horizon
     src, kwargs = _dynamics(system)
     names = lambda decls: literal(tuple(d.name for d in decls))  # noqa: E731
     opts = ", ".join(f"{k}={literal(options[k])}" for k in RUNTIME_OPTIONS if k in options)
+    layout = _layout(system, options)
     return f'''import jax.numpy as jnp
 import numpy as np
 
@@ -87,7 +98,9 @@ SYSTEM = HJSystem(
 
 def CONTEXT(progress=None):
     """progress(solve, done, total) is called after each time sample of a big solve."""
-    return rt.HJContext(SYSTEM, horizon={float(horizon)!r}, {opts}, progress=progress)
+    # {layout[1]}
+    return rt.HJContext(SYSTEM, horizon={float(horizon)!r}, {opts},
+                        shard={layout[0]!r}, progress=progress)
 
 
 def summary(result):

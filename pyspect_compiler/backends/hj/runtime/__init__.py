@@ -7,9 +7,13 @@
 Options: accuracy in ACCURACIES (first, eno2, weno3, weno5), integrator in
 INTEGRATORS (rk1, rk2, rk3), dtype in DTYPES. Set values are plain arrays:
 one grid array for a static set, (time_samples, *grid) for a tube.
+HJContext(devices=N, shard="x") splits the grid over N devices (sharding.py);
+under jax.distributed every process runs the program and is_lead() says
+which one prints and saves (distributed.py).
 """
 
 from .context import ACCURACIES, DTYPES, HJContext, realize
+from .distributed import is_lead
 from .integrators import INTEGRATORS
 from .policy import HJController, controller
 from .result import HJResult
@@ -18,6 +22,6 @@ from .solver import rci, reach
 
 __all__ = [
     "ACCURACIES", "DTYPES", "INTEGRATORS", "HJContext", "HJController", "HJResult", "box",
-    "complement", "controller",
-    "empty", "halfspace", "intersect", "rci", "reach", "realize", "union", "universe",
+    "complement", "controller", "empty", "halfspace", "intersect", "is_lead", "rci", "reach",
+    "realize", "union", "universe",
 ]

@@ -12,10 +12,13 @@ import numpy as np
 
 from ....dynamics.model import HJSystem
 from ....options import SCHEMA
+from ..layout import shard_axis
+from .distributed import to_host
 from .grid import Grid
 from .hamiltonian import build_hamiltonian
 from .integrators import INTEGRATORS, cfl_substeps
 from .result import HJResult
+from .sharding import Layout
 from .timefn import sample
 
 ACCURACIES = SCHEMA["hj"]["accuracy"].choices  # the option schema names them; GHOSTS has each
@@ -30,13 +33,16 @@ class HJContext:
     `progress(solve, done, total)`, if given, is called on the host after each
     time sample of every reach or rci that is big enough to take a while
     (`solve` numbers those solves from 1 in program order; small ones never
-    call it, so a short run carries no callback).
+    call it, so a short run carries no callback). `devices` (a count or
+    "all") and `shard` (a state name, default the largest non-periodic axis)
+    lay the grid out over several devices (sharding.py).
     """
 
     def __init__(self, system: HJSystem, horizon: float, grid: Sequence[int],
                  accuracy: str = "weno5", integrator: str = "rk3", time_samples: int = 41,
                  cfl: float = 0.75, dtype: str = "float32",
-                 progress: Callable[[int, int, int], None] | None = None) -> None:
+                 progress: Callable[[int, int, int], None] | None = None,
+                 devices: int | str = 1, shard: str | Sequence[str] | None = None) -> None:
         if accuracy not in ACCURACIES:
             raise ValueError(f"unknown accuracy {accuracy!r}; "
                              f"expected one of {', '.join(ACCURACIES)}")
@@ -54,6 +60,10 @@ class HJContext:
         self.accuracy, self.integrator, self.dtype = accuracy, integrator, dtype
         self.grid = Grid.over_box(system.state_names, system.state_lo, system.state_hi,
                                   grid, system.periodic, dtype)
+        shard = (shard,) if isinstance(shard, str) else shard
+        self.layout = Layout(self.grid.names, self.grid.shape, devices,
+                             shard_axis(self.grid.names, self.grid.shape, self.grid.periodic,
+                                        shard))
         self.horizon = float(horizon)
         self.times = np.linspace(0.0, self.horizon, int(time_samples)).astype(dtype)
         self.hamiltonian = build_hamiltonian(system, self.grid, dtype)
@@ -91,8 +101,8 @@ class HJContext:
         """A set value as a full grid array or a full tube, in the context's dtype."""
         value = jnp.asarray(value, dtype=self.dtype)
         if value.ndim == self.grid.ndim + 1:
-            return jnp.broadcast_to(value, (len(self.times), *self.grid.shape))
-        return jnp.broadcast_to(value, self.grid.shape)
+            return self.layout.place(jnp.broadcast_to(value, (len(self.times), *self.grid.shape)))
+        return self.layout.place(jnp.broadcast_to(value, self.grid.shape))
 
     def bind(self, axes: Sequence, times) -> HJContext:
         """A view of this context whose coordinates are the given (traced) arrays."""
@@ -108,21 +118,21 @@ def realize(ctx: HJContext, program_fn: Callable[[HJContext], dict]) -> dict[str
     try to fold the whole program at compile time. The compiled function is
     kept on the context: realizing the same program again does not retrace.
     """
-    axes = tuple(jnp.asarray(a) for a in ctx.grid.axes)
-    times = jnp.asarray(ctx.times)
+    axes = tuple(ctx.layout.replicate(a) for a in ctx.grid.axes)
+    times = ctx.layout.replicate(ctx.times)
     compiled = ctx._compiled.get(program_fn)
     if compiled is None:
         def run(axes, times):
             view = ctx.bind(axes, times)
-            return {name: sample(view, v) for name, v in program_fn(view).items()}
+            return {name: ctx.layout.even(sample(view, v)) for name, v in program_fn(view).items()}
 
         start = time.perf_counter()  # tracing + XLA compilation, reported apart from solving
         compiled = ctx._compiled[program_fn] = jax.jit(run).lower(axes, times).compile()
         ctx.xla_compile_s = time.perf_counter() - start
-    outputs = jax.device_get(compiled(axes, times))
+    outputs = to_host(compiled(axes, times))
     results = {}
     for name, v in outputs.items():
-        v = np.asarray(v)
+        v = ctx.layout.trim(np.asarray(v))
         tube = v if v.ndim == ctx.grid.ndim + 1 else None
         results[name] = HJResult(ctx.grid, ctx.times, v[0] if tube is not None else v, tube)
     return results

@@ -85,16 +85,23 @@ class Grid:
             head = lax.slice_in_dim(values, n - width, n, axis=ax)
             tail = lax.slice_in_dim(values, 0, width, axis=ax)
             return jnp.concatenate([head, values, tail], axis=ax)
+        # Written as lax.pad and a select on the index, not a concatenation: on a grid
+        # split over devices along this axis XLA then exchanges only the halo cells
+        # (a concatenation along a split axis gathers the whole array on every device).
         first = lax.slice_in_dim(values, 0, 1, axis=ax)
         second = lax.slice_in_dim(values, 1, 2, axis=ax)
         last = lax.slice_in_dim(values, n - 1, n, axis=ax)
         before = lax.slice_in_dim(values, n - 2, n - 1, axis=ax)
-        steps = _ramp(width, ax, values.ndim, values.dtype)
-        outside = steps * max(self.spacing)
-        head = jnp.maximum(first + steps * (first - second), outside)
-        tail = jnp.maximum(last + steps * (last - before), outside)
-        return jnp.concatenate([jnp.flip(head, axis=ax), values, tail], axis=ax)
-
+        index = _line(n + 2 * width, ax, values.ndim, values.dtype)
+        before_first = width - index  # cells before the first point (> 0 in the head)
+        after_last = index - (n + width - 1)  # cells after the last point (> 0 in the tail)
+        wall = max(self.spacing)
+        head = jnp.maximum(first + before_first * (first - second), before_first * wall)
+        tail = jnp.maximum(last + after_last * (last - before), after_last * wall)
+        config = [(0, 0, 0)] * values.ndim
+        config[ax] = (width, width, 0)
+        padded = lax.pad(values, jnp.zeros((), values.dtype), config)
+        return jnp.where(before_first > 0, head, jnp.where(after_last > 0, tail, padded))
 
     def shifted(self, values, axis: int, offset: int):
         """`values` read `offset` points along grid axis `axis`, ghost cells past the ends.
@@ -137,7 +144,8 @@ def _moved(values, axis: int, offset: int):
     return lax.pad(values, jnp.zeros((), values.dtype), config)
 
 
-def _ramp(width: int, axis: int, ndim: int, dtype) -> np.ndarray:
+def _line(length: int, axis: int, ndim: int, dtype) -> np.ndarray:
+    """0, 1, ..., length - 1 along `axis`, shaped to broadcast against a grid array."""
     shape = [1] * ndim
-    shape[axis] = width
-    return np.arange(1, width + 1, dtype=dtype).reshape(shape)
+    shape[axis] = length
+    return np.arange(length, dtype=dtype).reshape(shape)

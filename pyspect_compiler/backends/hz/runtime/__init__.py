@@ -14,6 +14,10 @@ from .temporal import always_d, always_until_d, pre, until_d
 from .zonotope import HybridZonotope
 
 __all__ = ["HZContext", "HZController", "HZResult", "HybridZonotope", "Tube", "always_d",
-           "always_until_d", "box",
-           "complement", "controller", "empty", "halfspace", "intersect", "pre", "realize", "union",
-           "universe", "until_d"]
+           "always_until_d", "box", "complement", "controller", "empty", "halfspace", "intersect",
+           "is_lead", "pre", "realize", "union", "universe", "until_d"]
+
+
+def is_lead() -> bool:
+    """hz runs in one process, which prints and saves (hj's may be several, see jax.distributed)."""
+    return True

@@ -1,0 +1,83 @@
+"""Before an hj program allocates: the devices it asks for exist, and it fits each one.
+
+The memory estimate (backends/resources.py) is per device, and so is the
+limit it is held to: a GPU's own memory, or on CPU the host's available
+memory shared by the devices of this process.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Sequence
+from typing import Any
+
+from ...diagnostics import CompileError, Span
+from ..codegen import program_instrs
+from ..resources import MemoryEstimate, format_bytes, hj_memory
+from .layout import shard_axis
+
+SOLVES = ("reach", "rci")
+
+
+def preflight(compiled: Any, specs: Sequence[str]) -> MemoryEstimate:
+    """The program's memory per device; CompileError if a device is missing or too small."""
+    from .runtime.schemes import GHOSTS
+    from .runtime.sharding import select_devices
+
+    options, system = compiled.options, compiled.spec_file.system
+    try:
+        devices = select_devices(options["devices"])
+    except ValueError as err:
+        raise CompileError(str(err), option_span(compiled, "devices"),
+                           hint="on CPU, XLA_FLAGS=--xla_force_host_platform_device_count=N "
+                                "makes N devices; see the README, 'More than one device'") \
+            from None
+    names = [s.name for s in system.states]
+    axis = shard_axis(names, options["grid"], [bool(s.periodic) for s in system.states],
+                      options["shard"])
+    solves = sum(i.op in SOLVES for i in program_instrs(compiled.ir, specs))
+    estimate = hj_memory(options["grid"], options["time_samples"], solves, options["dtype"],
+                         len(devices), names.index(axis), GHOSTS[options["accuracy"]])
+    limit = device_memory(devices)
+    if limit is not None and estimate.per_device > limit:
+        raise CompileError(f"{estimate.describe()}, but a device has "
+                           f"{format_bytes(limit)}", option_span(compiled, "grid"),
+                           hint="use a coarser grid or fewer time_samples, or split the grid"
+                                " over more devices (--set hj.devices=N)")
+    return estimate
+
+
+def device_memory(devices: Sequence) -> int | None:
+    """Bytes one of this process's devices can hold: a GPU's limit; CPU devices share the
+    host's memory (under jax.distributed the other processes' devices are not ours to ask)."""
+    import jax
+
+    local = [d for d in devices if d.process_index == jax.process_index()]
+    stats = local[0].memory_stats() if local else None
+    if stats and stats.get("bytes_limit"):
+        return int(stats["bytes_limit"])
+    available = host_available_memory()
+    return None if available is None else available // max(len(local), 1)
+
+
+def host_available_memory() -> int | None:
+    try:
+        with open("/proc/meminfo", encoding="ascii") as meminfo:
+            for line in meminfo:
+                if line.startswith("MemAvailable:"):
+                    return int(line.split()[1]) * 1024
+    except OSError:
+        pass
+    try:
+        return os.sysconf("SC_AVPHYS_PAGES") * os.sysconf("SC_PAGE_SIZE")
+    except (ValueError, OSError, AttributeError):
+        return None
+
+
+def option_span(compiled: Any, key: str) -> Span | None:
+    """Where the hj option `key` was given (the file or --set), else the file."""
+    block = compiled.spec_file.backend("hj")
+    for option in block.options if block else ():
+        if option.key == key:
+            return option.span
+    return compiled.spec_file.span

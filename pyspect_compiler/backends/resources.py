@@ -1,0 +1,64 @@
+"""Pre-flight resource estimates: what a solve will need, known before it allocates.
+
+Pure arithmetic on the program's shape (no JAX, nothing allocated), so that
+`run` can report it and refuse a solve that cannot fit (DESIGN §11). The hj
+figure is per device: a grid split over N devices along one axis keeps 1/N
+of every grid array on each, plus the halo cells its stencils read.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+# Grid arrays a solve keeps live besides its tubes: V, the Runge-Kutta stages,
+# the padded copies, one-sided derivatives and dissipation of the stencil, the
+# constraint and target. XLA's buffer assignment for the example specs holds
+# 6-15 such arrays on one device and up to 17 per device on a split grid
+# (bench/scale.py prints the measured figure beside this one).
+WORKING_ARRAYS = 18
+DTYPE_BYTES = {"float32": 4, "float64": 8}
+
+
+@dataclass(frozen=True)
+class MemoryEstimate:
+    """Bytes a program needs on each device (the largest share of a split grid)."""
+
+    grid: tuple[int, ...]
+    devices: int
+    arrays: float  # grid arrays live at once
+    per_device: int
+
+    def describe(self) -> str:
+        shape = "×".join(map(str, self.grid))
+        where = "one device" if self.devices == 1 else f"each of {self.devices} devices"
+        return (f"grid {shape} ({math.prod(self.grid):,} points): about "
+                f"{format_bytes(self.per_device)} on {where} ({self.arrays:.0f} arrays live)")
+
+
+def hj_memory(grid: Sequence[int], time_samples: int, solves: int, dtype: str,
+              devices: int = 1, split_axis: int = 0, ghosts: int = 3) -> MemoryEstimate:
+    """Memory of an hj program with `solves` reach/rci solves, per device.
+
+    Each solve's tube (time_samples arrays) lives to the end; a tube read by a
+    later solve is also copied once (so 2 * solves - 1 tubes in all, as XLA
+    assigns them); the working arrays of a step cover a device's share of the
+    grid and its halo (`ghosts` cells each side of the split axis).
+    """
+    grid = tuple(int(n) for n in grid)
+    points, size = math.prod(grid), DTYPE_BYTES[dtype]
+    tubes = time_samples * (2 * solves - 1) if solves else 1
+    along = grid[split_axis]
+    rows = -(-along // devices)  # the largest share along the split axis
+    share = points // along * rows
+    halo = points // along * min(along, rows + 2 * ghosts) if devices > 1 else points
+    per_device = size * (tubes * share + WORKING_ARRAYS * halo)
+    return MemoryEstimate(grid, devices, tubes + WORKING_ARRAYS, per_device)
+
+
+def format_bytes(count: float) -> str:
+    for unit, scale in (("GB", 1e9), ("MB", 1e6), ("kB", 1e3)):
+        if count >= scale:
+            return f"{count / scale:.1f} {unit}"
+    return f"{int(count)} B"
