@@ -13,7 +13,7 @@ nothing else, so `pyspect check` works before any numerical code exists.
 from __future__ import annotations
 
 import importlib
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any, Protocol
 
@@ -132,6 +132,10 @@ class Backend(Protocol):
 
     def system_problem(self, system: System | None) -> SystemProblem | None:
         """Why this backend cannot handle `system` at all, or None."""
+
+    def preflight(self, compiled: Any, specs: Sequence[str]) -> Any:
+        """Before the program allocates: what it will need (hj: a MemoryEstimate per
+        device, backends/resources.py), or None; CompileError if it cannot run here."""
 
 
 def get_backend(name: str) -> Backend:

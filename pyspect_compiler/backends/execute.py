@@ -98,14 +98,17 @@ def run_compiled(compiled: Any, specs: Sequence[str] | None = None,
     if entry is None:
         source = emit(compiled, specs)
         emitted = time.perf_counter()
+        # before allocating: hj checks the devices exist and the memory per device fits
+        memory = get_backend(compiled.backend).preflight(compiled,
+                                                         accepted_specs(compiled, specs))
         module = load_module(source, f"pyspect_{compiled.backend}_program")  # imports the runtime
         ctx = module.CONTEXT(progress)  # what module.realize() does, keeping ctx for its timings
-        entry = (source, module, ctx)
+        entry = (source, module, ctx, memory)
         if kept is not None:
             kept[key] = entry
     else:
         emitted = start
-    source, module, ctx = entry
+    source, module, ctx, memory = entry
     loaded = time.perf_counter()
     if hasattr(ctx, "xla_compile_s"):
         ctx.xla_compile_s = 0.0  # stays 0 when the context's compiled program is reused

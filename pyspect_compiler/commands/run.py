@@ -21,8 +21,8 @@ from typing import Any
 
 from ..backends.execute import no_such_spec, run_compiled
 from ..backends.hj.cache import enable_compilation_cache
-from ..backends.result import Report, SetResult
 from ..backends.resources import format_bytes
+from ..backends.result import Report, SetResult
 from ..compiler import Compiled, compile_spec
 from ..diagnostics import CompileError, Span
 from ..frontend import parse_file

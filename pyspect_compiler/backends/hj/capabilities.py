@@ -10,12 +10,13 @@ predecessor, so no X. Every temporal result is a tube over the horizon.
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from typing import Any
 
 from ...dynamics.hj_parts import check_hj
 from ...frontend.ast import System, next_not_in_ltl_ct
 from ..base import EXACT, UNDER, Direction, Registry, SystemProblem, problem_of, realize
+from ..resources import MemoryEstimate
 
 REGISTRY = Registry(
     backend="hj", domain="continuous",
@@ -47,6 +48,12 @@ class HJBackend:
         Disturbances are fine: ∀d enters the Hamiltonian.
         """
         return None if system is None else problem_of(check_hj, system)
+
+    def preflight(self, compiled: Any, specs: Sequence[str]) -> MemoryEstimate:
+        """The devices asked for exist and the memory per device fits (imports JAX)."""
+        from .preflight import preflight
+
+        return preflight(compiled, specs)
 
 
 BACKEND = HJBackend()

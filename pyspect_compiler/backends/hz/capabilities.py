@@ -11,7 +11,7 @@ rci, and no disturbances for now.
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from typing import Any
 
 from ...diagnostics import CompileError
@@ -63,6 +63,9 @@ class HZBackend:
         if system is None:
             return None
         return problem_of(linear_matrices, system)  # linear dynamics, no disturbance
+
+    def preflight(self, compiled: Any, specs: Sequence[str]) -> None:
+        return None
 
 
 BACKEND = HZBackend()
