@@ -14,6 +14,7 @@ import jax
 import numpy as np
 
 from pyspect_compiler import compile_spec
+from pyspect_compiler.backends.base import get_backend
 from pyspect_compiler.backends.codegen import load_module
 from pyspect_compiler.backends.execute import emit
 from pyspect_compiler.frontend import parse_file
@@ -22,14 +23,20 @@ from pyspect_compiler.frontend.overrides import apply_overrides
 
 def realize(path: str, spec: str, overrides: list[str]) -> tuple[np.ndarray, dict]:
     compiled = compile_spec(apply_overrides(parse_file(path), overrides), "hj")
+    estimate = get_backend("hj").preflight(compiled, [spec])
     module = load_module(emit(compiled, [spec]))
     ctx = module.CONTEXT()
     result = module.rt.realize(ctx, module.program)[spec]
     (program,) = ctx._compiled.values()
     (sharding,) = program.output_shardings.values()
+    memory = program.memory_analysis()
     layout = {"devices": ctx.layout.count, "axis": ctx.layout.axis_name,
               "output_devices": len(sharding.device_set),
-              "output_bytes_per_device": program.memory_analysis().output_size_in_bytes,
+              "output_bytes_per_device": memory.output_size_in_bytes,
+              "xla_bytes_per_device": memory.argument_size_in_bytes
+              + memory.output_size_in_bytes + memory.temp_size_in_bytes
+              - memory.alias_size_in_bytes,
+              "estimate_per_device": estimate.per_device,
               "split": not sharding.is_fully_replicated}
     return result.tube if result.tube is not None else result.values, layout
 

@@ -26,6 +26,7 @@ import pytest
 from pyspect_compiler import compile_spec
 from pyspect_compiler.backends.execute import emit
 from pyspect_compiler.backends.hj.layout import shard_axis
+from pyspect_compiler.backends.resources import WORKING_ARRAYS, hj_memory
 from pyspect_compiler.cli import main
 from pyspect_compiler.diagnostics import CompileError
 from pyspect_compiler.frontend import parse_file
@@ -62,6 +63,11 @@ def assert_same_values(out: dict, axis: str) -> None:
         assert share < 1.2 / int(devices), (devices, share)
         assert out["differences"][devices] <= tolerance, (devices, out)
         assert out["sign_changes_off_boundary"][devices] == 0, (devices, out)
+    # the pre-flight estimate per device is never below what XLA allocates on a device,
+    # nor far above it
+    for layout in out["layouts"].values():
+        ratio = layout["estimate_per_device"] / layout["xla_bytes_per_device"]
+        assert 1.0 <= ratio <= 3.0, layout
     # the error scale is float32's, not a loose one
     assert out["float32_error"] < 1e-4 * out["max_abs"], out
 
@@ -178,3 +184,21 @@ def test_more_devices_than_jax_sees_is_refused_before_solving(capsys):
                  "--set", "hj.devices=64"]) == 2
     err = capsys.readouterr().err
     assert err.startswith("<--set>:1:12: error: devices = 64, but JAX sees 1 (cpu)")
+
+
+def test_the_estimate_per_device_falls_with_the_device_count():
+    one = hj_memory((61, 46, 31, 7, 11), 7, 1, "float32")
+    four = hj_memory((61, 46, 31, 7, 11), 7, 1, "float32", devices=4, split_axis=0, ghosts=1)
+    # 16 of 61 x-rows hold the tubes, 18 of them the working arrays (halo: one row a side)
+    rows = 46 * 31 * 7 * 11
+    assert one.per_device == 4 * (7 + WORKING_ARRAYS) * 61 * rows
+    assert four.per_device == 4 * (7 * 16 + WORKING_ARRAYS * 18) * rows
+    assert 0.25 < four.per_device / one.per_device < 0.3
+
+
+def test_a_grid_too_big_for_one_device_is_refused_with_the_per_device_figure(capsys):
+    assert main(["run", "specs/double_integrator.spec", "--backend", "hj", "--spec", "safe",
+                 "--set", "hj.grid=40001,40001"]) == 2
+    first = capsys.readouterr().err.splitlines()[0]
+    assert first.startswith("<--set>:1:9: error: grid 40001×40001 (1,600,080,001 points): "
+                            "about 377.6 GB on one device (59 arrays live), but a device has ")
