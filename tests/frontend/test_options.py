@@ -17,7 +17,8 @@ DI = parse(REPO / "specs" / "double_integrator.spec")
 def test_defaults_are_filled_in_and_types_normalized():
     assert backend_options(DI, "hj") == {"grid": (91, 91), "accuracy": "weno5",
                                          "integrator": "rk3", "time_samples": 41,
-                                         "cfl": 0.75, "dtype": "float32"}
+                                         "cfl": 0.75, "dtype": "float32", "devices": 1,
+                                         "shard": None}
     assert backend_options(DI, "hz") == {"dt": 0.5, "tubes": True, "reduction": "exact",
                                          "max_generators": 200}
 
