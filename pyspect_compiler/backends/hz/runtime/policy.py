@@ -41,6 +41,7 @@ from .inner import inner_polytope, inside_polytope
 from .pinned import PinnedImage, distance, membership, within
 from .result import HZResult
 from .sets import NotErodible
+from .zonotope import HybridZonotope
 
 EROSION = 1e-6
 MIN_BATCH = 96      # states per steer call from which the inner polytope pays (inner.py)
@@ -82,11 +83,11 @@ class HZController:
             raise KeyError(f"node {node!r} was not kept by the realization; kept: "
                            f"{', '.join(sorted(self._nodes))}") from None
 
-    def set_at(self, node: str, t: float):
+    def set_at(self, node: str, t: float) -> HybridZonotope:
         """The hybrid zonotope of `node` at the step of time t."""
         return at_step(self._value(node), self.step_of(t))
 
-    def _next_set(self, node: str, k: int, value: Value | None = None):
+    def _next_set(self, node: str, k: int, value: Value | None = None) -> HybridZonotope:
         """S_{k+1} of the tube the next state must enter (T's for a pre node); of `value`
         instead of the node's own when given (its eroded twin)."""
         value = self._value(node) if value is None else value
@@ -202,7 +203,7 @@ class HZController:
         """A z + c: where the state goes with u = 0."""
         return z @ self.ctx.A.T + self.ctx.c_sys
 
-    def _targets(self, node: str, k: int) -> list:
+    def _targets(self, node: str, k: int) -> list[HybridZonotope]:
         """[eroded S_{k+1}, exact S_{k+1}], or only the exact one without a margin."""
         exact = self._next_set(node, k)
         if self._eroded is None:
@@ -224,7 +225,7 @@ class HZController:
             return {}
         return {name: _raw_value(values[name]) for name in self._nodes if name in values}
 
-    def _needs_no_input(self, S, drift: np.ndarray) -> np.ndarray:
+    def _needs_no_input(self, S: HybridZonotope, drift: np.ndarray) -> np.ndarray:
         """(N,) bool: the drift is certified inside S (inner.py), so u = 0.
 
         Only for a batch large enough to pay for the inner polytope, and when u = 0 is
@@ -236,7 +237,7 @@ class HZController:
         polytope = inner_polytope(S, (hi - lo) / 2, len(drift))
         return none if polytope is None else inside_polytope(polytope, drift)
 
-    def _steering_problem(self, S) -> PinnedImage:
+    def _steering_problem(self, S: HybridZonotope) -> PinnedImage:
         """G ξ - B u+ + B u- = A z + c - c_S over S = S_{k+1}, with u = u+ - u- and
         ‖u‖₁ = Σ u±.
 
