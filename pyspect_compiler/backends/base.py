@@ -21,11 +21,11 @@ from ..diagnostics import CompileError, Span
 from ..frontend.ast import System
 from ..ir.approx import Approx
 from ..ir.ops import OPS
-from ..ir.typing import Direction, TypingContext, Unsupported
+from ..ir.typing import Direction, StaticOnly, TypingContext, Unsupported
 from ..options import BACKENDS, check_backend_name
 
-__all__ = ["BACKEND_NAMES", "Backend", "Direction", "Realization", "Registry", "SystemProblem",
-           "Unsupported", "get_backend", "problem_of", "realize", "typing_context"]
+__all__ = ["BACKEND_NAMES", "Backend", "Direction", "Realization", "Registry", "StaticOnly",
+           "SystemProblem", "Unsupported", "get_backend", "problem_of", "realize", "typing_context"]
 
 BACKEND_NAMES = BACKENDS  # the option schema names the backends
 
@@ -48,7 +48,7 @@ def problem_of(build: Callable[[System], Any], system: System) -> SystemProblem 
     return None
 
 
-DirectionOf = Approx | Callable[[Mapping[str, Any]], Approx]  # fixed, or from the options
+DirectionOf = Approx | StaticOnly | Callable[[Mapping[str, Any]], Approx]  # or from the options
 
 
 @dataclass(frozen=True)
@@ -99,7 +99,7 @@ class Registry:
             rule = self.rules.get(op)
             if rule is not None:
                 d = rule.direction
-                table[op] = d if isinstance(d, Approx) else d(options)
+                table[op] = d if isinstance(d, Approx | StaticOnly) else d(options)
             else:
                 table[op] = Unsupported(self.reason_shown(op))
         return table

@@ -149,24 +149,41 @@ class SetLiteral:
 
 
 @dataclass(frozen=True)
+class Window:
+    """A time window `[lo, hi]` of a bounded operator (docs/language.md, "Bounded operators").
+
+    Bounds are constant expressions, folded to `Num` by resolution; `hi` None means
+    "until the horizon". `span` is the bracket, each bound carries its own span.
+    """
+
+    lo: Expr
+    hi: Expr | None
+    span: Span = span_field()
+
+
+@dataclass(frozen=True)
 class Unary:
-    """op is one of "not", "G", "F", "X" (written in any spelling in the source)."""
+    """op is one of "not", "G", "F", "X" (written in any spelling in the source);
+    `window` bounds G and F (`F[a, b] p`), None for the unbounded operator."""
 
     op: str
     arg: Formula
     span: Span = span_field()
     op_span: Span = field(default=UNKNOWN_SPAN, compare=False, repr=False)  # the operator token
+    window: Window | None = None
 
 
 @dataclass(frozen=True)
 class Binary:
-    """op is one of "and", "or", "implies", "iff", "U", "R", "W"."""
+    """op is one of "and", "or", "implies", "iff", "U", "R", "W"; `window` bounds U and R
+    (`p U[a, b] q`), None for the unbounded operator."""
 
     op: str
     left: Formula
     right: Formula
     span: Span = span_field()
     op_span: Span = field(default=UNKNOWN_SPAN, compare=False, repr=False)  # the operator token
+    window: Window | None = None
 
 
 Formula = TrueF | FalseF | PropRef | InInterval | Compare | SetLiteral | Unary | Binary
@@ -174,6 +191,7 @@ Formula = TrueF | FalseF | PropRef | InInterval | Compare | SetLiteral | Unary |
 UNARY_OPS = ("not", "G", "F", "X")
 BINARY_OPS = ("and", "or", "implies", "iff", "U", "R", "W")
 TEMPORAL_OPS = ("G", "F", "X", "U", "R", "W")
+WINDOWED_OPS = ("G", "F", "U", "R")  # the operators that take a window
 
 # -------------------------------------------------------------- declarations
 

@@ -11,7 +11,7 @@ from dataclasses import dataclass
 
 from ..diagnostics import CompileError, Span
 from . import ast as A
-from .fold import ROLE_WORDS, Scope, affine_degree, fold
+from .fold import ROLE_WORDS, Scope, affine_degree, fold, numbers_only
 
 TEMPORAL_WORDS = {"G": "G (always)", "F": "F (eventually)", "X": "X (next)", "U": "U (until)",
                   "R": "R (release)", "W": "W (weak until)"}
@@ -40,10 +40,36 @@ def resolve_formula(f: A.Formula, scope: Scope, rules: FormulaRules) -> A.Formul
         return resolve_compare(f, scope)
     if isinstance(f, A.Unary):
         check_operator(f.op, f, rules)
-        return A.Unary(f.op, resolve_formula(f.arg, scope, rules), f.span, f.op_span)
+        return A.Unary(f.op, resolve_formula(f.arg, scope, rules), f.span, f.op_span,
+                       resolve_window(f.window, scope))
     check_operator(f.op, f, rules)
     return A.Binary(f.op, resolve_formula(f.left, scope, rules),
-                    resolve_formula(f.right, scope, rules), f.span, f.op_span)
+                    resolve_formula(f.right, scope, rules), f.span, f.op_span,
+                    resolve_window(f.window, scope))
+
+
+def resolve_window(window: A.Window | None, scope: Scope) -> A.Window | None:
+    """Bounds folded to numbers (constants allowed), 0 <= lo <= hi; errors at the bracket."""
+    if window is None:
+        return None
+    bounds = Scope(scope.kinds, scope.consts, frozenset(), numbers_only("a window bound"))
+    lo = _bound(window.lo, bounds)
+    hi = None if window.hi is None else _bound(window.hi, bounds)
+    if lo.value < 0:
+        raise CompileError(f"negative window bound {lo.value:g}", lo.span,
+                           hint="a window [a, b] looks forward in time: 0 <= a <= b")
+    if hi is not None and lo.value > hi.value:
+        raise CompileError(f"empty window [{lo.value:g}, {hi.value:g}]", window.span,
+                           hint="write the lower bound first: [a, b] with a <= b")
+    return A.Window(lo, hi, window.span)
+
+
+def _bound(expr: A.Expr, scope: Scope) -> A.Num:
+    value = fold(expr, scope)
+    if not isinstance(value, A.Num):  # numbers_only already refused every variable
+        raise CompileError("a window bound must be a constant", expr.span,
+                           hint="use numbers and constants, e.g. [0, t_max]")
+    return value
 
 
 def check_operator(op: str, node: A.Unary | A.Binary, rules: FormulaRules) -> None:

@@ -112,12 +112,19 @@ def format_formula(f: A.Formula, minimum: int = 0) -> str:
             parts += [op, format_expr(term, SUM)]
         return wrap(" ".join(parts), COMPARE, minimum)
     if isinstance(f, A.Unary):
-        return wrap(UNARY_TEXT[f.op] + format_formula(f.arg, UNARY), UNARY, minimum)
+        op = UNARY_TEXT[f.op] if f.window is None else f.op + format_window(f.window) + " "
+        return wrap(op + format_formula(f.arg, UNARY), UNARY, minimum)
     level = BINARY_LEVEL[f.op]
     left_min, right_min = (level + 1, level) if f.op in RIGHT_ASSOC else (level, level + 1)
-    text = (f"{format_formula(f.left, left_min)} {BINARY_TEXT[f.op]} "
-            f"{format_formula(f.right, right_min)}")
+    op = BINARY_TEXT[f.op] + ("" if f.window is None else format_window(f.window))
+    text = f"{format_formula(f.left, left_min)} {op} {format_formula(f.right, right_min)}"
     return wrap(text, level, minimum)
+
+
+def format_window(window: A.Window) -> str:
+    """`[a, b]`, or `[a,]` when b is the horizon."""
+    hi = "" if window.hi is None else " " + format_expr(window.hi, SUM)
+    return f"[{format_expr(window.lo, SUM)},{hi}]"
 
 
 def format_value(value: A.OptionValue) -> str:

@@ -163,6 +163,18 @@ class AstBuilder:
     def next(self, meta, op, arg):
         return self._unary("X", meta, op, arg)
 
+    def window(self, meta, lo, sep, hi=None):
+        return A.Window(as_expr(lo), None if hi is None else as_expr(hi), self._span(meta))
+
+    def window_sep(self, meta):
+        return None
+
+    def always_within(self, meta, op, window, arg):
+        return A.Unary("G", as_formula(arg), self._span(meta), op, window)
+
+    def eventually_within(self, meta, op, window, arg):
+        return A.Unary("F", as_formula(arg), self._span(meta), op, window)
+
     def _binary(self, op, meta, left, op_span, right):
         return A.Binary(op, as_formula(left), as_formula(right), self._span(meta), op_span)
 
@@ -186,6 +198,12 @@ class AstBuilder:
 
     def weak_until(self, meta, left, op, right):
         return self._binary("W", meta, left, op, right)
+
+    def until_within(self, meta, left, op, window, right):
+        return A.Binary("U", as_formula(left), as_formula(right), self._span(meta), op, window)
+
+    def release_within(self, meta, left, op, window, right):
+        return A.Binary("R", as_formula(left), as_formula(right), self._span(meta), op, window)
 
     # ----------------------------------------------------- operator spellings
     def _op_span(self, meta):

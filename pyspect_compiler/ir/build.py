@@ -19,6 +19,8 @@ from .core import Program, Value
 UNARY = {"not": "tl.not", "G": "tl.always", "F": "tl.eventually", "X": "tl.next"}
 BINARY = {"and": "tl.and", "or": "tl.or", "implies": "tl.implies", "iff": "tl.iff",
           "U": "tl.until", "R": "tl.release", "W": "tl.weak_until"}
+WINDOWED = {"G": "tl.always_in", "F": "tl.eventually_in", "U": "tl.until_in",
+            "R": "tl.release_in"}
 
 
 def build_program(spec_file: ast.SpecFile, backend: str, logic: str,
@@ -53,6 +55,7 @@ class _FormulaBuilder:
         self.order = {s.name: k for k, s in enumerate(states)}
         self.order["t"] = len(self.order)
         self.prop_values: dict[str, Value] = {}
+        self.horizon = spec_file.horizon
 
     def formula(self, root: ast.Formula) -> Value:
         """Post-order over the formula without recursion (children left to right)."""
@@ -79,13 +82,17 @@ class _FormulaBuilder:
             return self._prop(node)
         b, span = self.b, node.span
         if isinstance(node, ast.Unary):
+            if node.window is not None:
+                return self._windowed(node, kids, span)
             attrs = (("strong", True),) if node.op == "X" else ()
             return b.emit(UNARY[node.op], tuple(kids), attrs, span)
         if isinstance(node, ast.Binary):
             # the operator token: `(F p) U q` is blamed at its U, not at its `(`
             op_span = getattr(node, "op_span", None)
-            return b.emit(BINARY[node.op], tuple(kids), (), op_span if op_span and op_span.line
-                          else span)
+            op_span = op_span if op_span and op_span.line else span
+            if node.window is not None:
+                return self._windowed(node, kids, op_span)
+            return b.emit(BINARY[node.op], tuple(kids), (), op_span)
         if isinstance(node, ast.SetLiteral):
             return kids[0]
         if isinstance(node, ast.TrueF):
@@ -100,6 +107,20 @@ class _FormulaBuilder:
             terms = tuple(ordered(affine_of(t), self.order) for t in node.terms)
             return b.emit("prop", attrs=(("pred", Chain(terms, tuple(node.ops))),), span=span)
         raise CompileError(f"unexpected formula node {type(node).__name__}", node.span)
+
+    def _windowed(self, node: ast.Unary | ast.Binary, kids: list[Value], span) -> Value:
+        """A bounded operator, its window clipped to the horizon; [0, T] is the plain one."""
+        window = node.window
+        if self.horizon is None:
+            raise CompileError("a bounded operator needs the horizon", window.span,
+                               hint="declare it, e.g. `horizon 40;`")
+        lo = window.lo.value
+        hi = self.horizon if window.hi is None else min(window.hi.value, self.horizon)
+        lo = min(lo, self.horizon)
+        if lo == 0 and hi >= self.horizon:  # F[0, T] is F, and so on
+            plain = UNARY if isinstance(node, ast.Unary) else BINARY
+            return self.b.emit(plain[node.op], tuple(kids), (), span)
+        return self.b.emit(WINDOWED[node.op], tuple(kids), (("window", (lo, hi)),), span)
 
     def _prop(self, ref: ast.PropRef) -> Value:
         if ref.name in self.prop_values:

@@ -23,6 +23,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from . import rules as R
+from . import windows as W
 from .approx import Approx
 from .attrs import FORMS, KINDS, never
 from .rules import Operand, Rule, RuleContext
@@ -69,6 +70,8 @@ class OpDef:
     lowers: tuple[str, tuple[str, ...] | None] | None = None  # (logic op, operand order)
     forcing: bool = False  # final-forcing when its operands are static
     reads_forcing: bool = False  # its rule asks whether its operands are final-forcing
+    expands: Callable[..., Any] | None = None  # lowering: a composition of set ops (ir/windows)
+    nests: Callable[[tuple, tuple], tuple] | None = None  # simplify: op(op(a; in); out) = op(a)
     timed: bool = field(init=False)  # some attribute kind may mention time t
 
     def __post_init__(self) -> None:
@@ -113,6 +116,8 @@ def _not_iff(e, ops, n, attrs, span):
 
 
 NEXT_ATTRS = (("strong", "bool"),)
+WINDOW = (("window", "interval"),)
+SPAN = (("span", "float"),)
 _AC = {"assoc": True, "comm": True}
 _REACH = {"temporal": True, "dynamic": True, "fresh_horizon": R.more_time, "forcing": True}
 _INVARIANT = {"temporal": True, "dynamic": True, "fresh_horizon": R.longer_g, "forcing": True,
@@ -145,6 +150,17 @@ OPS: dict[str, OpDef] = {o.name: o for o in (
         distributes=(("tl.or", 0),), **_TEMPORAL),
     _op("tl.always", "logic", ("arg",), R.logic, dual="tl.eventually",
         distributes=(("tl.and", 0),), **_TEMPORAL),
+    # logic level, bounded in time: window = [a, b] in the units of the horizon
+    _op("tl.eventually_in", "logic", ("arg",), R.logic, WINDOW, dual="tl.always_in",
+        distributes=(("tl.or", 0),), expands=W.expand_eventually, nests=W.nest_windows,
+        **_TEMPORAL, doc="F[a, b]"),
+    _op("tl.always_in", "logic", ("arg",), R.logic, WINDOW, dual="tl.eventually_in",
+        distributes=(("tl.and", 0),), expands=W.expand_always, nests=W.nest_windows,
+        **_TEMPORAL, doc="G[a, b]"),
+    _op("tl.until_in", "logic", ("left", "right"), R.logic, WINDOW, dual="tl.release_in",
+        distributes=(("tl.or", 1),), expands=W.expand_until, **_TEMPORAL, doc="U[a, b]"),
+    _op("tl.release_in", "logic", ("left", "right"), R.logic, WINDOW, dual="tl.until_in",
+        expands=W.expand_release, **_TEMPORAL, doc="R[a, b]"),
     # set level: the TLT primitives
     _op("box", "set", (), R.leaf, (("bounds", "bounds"),), syntax="bounds",
         doc="{state: (lo, hi)}; states not named span the state box"),
@@ -176,6 +192,16 @@ OPS: dict[str, OpDef] = {o.name: o for o in (
     _op("always_until_d", "set", ("target", "constraint"), R.chain, domain="discrete",
         temporal=True, dynamic=True, fresh_horizon=R.longer_g,
         doc="discrete time: G (constraint U target) for static operands, as one Pre chain"),
+    # set level, windowed (both time domains; span in the units of the horizon)
+    _op("until_for", "set", ("target", "constraint"), R.reach, SPAN, temporal=True,
+        dynamic=True, fresh_horizon=R.more_time,
+        doc="reach target within span while staying in constraint (clipped at the horizon)"),
+    _op("always_for", "set", ("constraint",), R.invariant, SPAN, **_INVARIANT,
+        doc="stay in constraint for span (clipped at the horizon)"),
+    _op("pre_for", "set", ("target", "constraint", "escape"), R.delayed,
+        SPAN + NEXT_ATTRS, temporal=True, dynamic=True, fresh_horizon=R.fresh_pre,
+        doc="stay in constraint for span and be in target at its end, unless escape comes"
+            " first; past the horizon strong=true is false, strong=false true"),
 )}
 
 

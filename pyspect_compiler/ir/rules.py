@@ -112,6 +112,16 @@ def invariant(ops, attrs, ctx):
     return c.approx, f"the constraint {c.name} is {why}: the set has its direction ({c.approx})"
 
 
+def delayed(ops, attrs, ctx):
+    """pre_for(target, constraint, escape): a reach whose targets are the escape (before
+    the delay's end) and the target (at it)."""
+    target, constraint, escape = ops
+    approx, why = reach((target, constraint), attrs, ctx)
+    if escape.temporal and ctx.disturbance:
+        return join(approx, U), f"{why}; the escape {escape.name} is temporal under a disturbance"
+    return join(approx, escape.approx), why
+
+
 def pre(ops, attrs, ctx):
     """the target's direction"""
     return ops[0].approx, f"predecessor: the target's direction ({ops[0].approx})"

@@ -23,7 +23,18 @@ class Unsupported:
     reason: str
 
 
-Direction = Approx | Unsupported
+@dataclass(frozen=True)
+class StaticOnly:
+    """A backend's declaration that it realizes an op with `direction` only when the
+    operands at `operands` (None: all) are static and time-invariant; any other instance
+    is invalid, for `reason`."""
+
+    direction: Approx
+    reason: str
+    operands: tuple[int, ...] | None = None
+
+
+Direction = Approx | Unsupported | StaticOnly
 
 
 @dataclass(frozen=True)
@@ -80,6 +91,16 @@ def infer(ctx: TypingContext, op_name: str, attrs: dict, operands: tuple,
         varying = attrs_mention_time(op_name, attrs)
     kind = TEMPORAL if temporal else STATIC
     direction = ctx.directions.get(op_name, _EXACT)
+    if type(direction) is StaticOnly:
+        which = direction.operands
+        bad = [v for k, v in enumerate(operands) if (which is None or k in which)
+               and (v.type.kind == TEMPORAL or v.type.varying)]
+        if bad:
+            which = ", ".join(f"%{v.name}" for v in bad)
+            return (_set_type(Approx.INVALID, kind, varying),
+                    f"the {ctx.backend} backend computes {op_name} only over static,"
+                    f" time-invariant operands and {which} is not: {direction.reason}")
+        direction = direction.direction
     if isinstance(direction, Unsupported):
         return (_set_type(Approx.INVALID, kind, varying),
                 f"the {ctx.backend} backend does not implement {op_name}: {direction.reason}")
@@ -149,4 +170,5 @@ def final_forcing(instr) -> bool:
     return _final_forcing(instr)
 
 
-__all__ = ["IDEAL", "Direction", "TypingContext", "Unsupported", "final_forcing", "infer"]
+__all__ = ["IDEAL", "Direction", "StaticOnly", "TypingContext", "Unsupported", "final_forcing",
+           "infer"]

@@ -3,7 +3,9 @@
     ltl_ct (continuous time): a U b -> reach(b, a), G a -> rci(a)
     ltl    (discrete time):   X a -> pre(a), weak X a -> pre(a, strong=false),
                               a U b -> until_d(b, a), G a -> always_d(a)
-    both:                     & -> intersect, | -> union, ! -> complement
+    both:                     & -> intersect, | -> union, ! -> complement,
+                              F[a,b] G[a,b] U[a,b] R[a,b] -> pre_for, until_for,
+                              always_for (the op's `expands`, ir/windows.py)
 
 The table comes from the op table: each set op says which logic op it lowers
 (`lowers`) and in which time domain it lives (`domain`). Each pass lowers the
@@ -43,6 +45,9 @@ def _lowering(logic: str):
             op, operands = "tl.until", (b.emit("true", span=span), operands[0])
         found = table.get(op)
         if found is None:
+            expand = OPS[op].expands  # a bounded operator: a composition (ir/windows.py)
+            if expand is not None:
+                return expand(b.emit, operands, instr.attrs, span)
             return copy(b, instr, operands)
         set_op, order = found
         if order is not None:

@@ -8,7 +8,8 @@ absorbed. Then the LTL equivalences merge operands:
 
     G a & G b = G (a & b)          X a & X b = X (a & b)   (weak nexts likewise)
     a U b | a U c = a U (b | c)    X a | X b = X (a | b)   (so F a | F b = F (a | b))
-    F a | F b = F (a | b)          (before desugaring)
+    F a | F b = F (a | b)          (before desugaring; bounded ones with equal windows too)
+    F[a,b] F[c,d] p = F[a+c, b+d] p,  G[a,b] G[c,d] p = G[a+c, b+d] p   (the op's `nests`)
 
 An intersection of two temporal sets is over; the merged forms are exact,
 and a disjunction of reaches stays final-forcing.
@@ -63,6 +64,12 @@ def simplify(program: Program) -> Program:
             if uses.get(name, 0) == 1 and parent_op.get(name) == instr.op:
                 return Nest(operands)
             return make_nary(b, instr.op, _flatten(operands), instr.span)
+        nests = OPS[instr.op].nests
+        if nests is not None:
+            inner = b.defn(operands[0])
+            if inner.op == instr.op:  # F[a,b] F[c,d] p = F[a+c, b+d] p (ir/windows.py)
+                return b.emit(instr.op, inner.operands, nests(instr.attrs, inner.attrs),
+                              instr.span)
         return copy(b, instr, operands)
 
     return rebuild(program, rewrite, hashcons=True)

@@ -15,8 +15,17 @@ from typing import Any
 
 from ...dynamics.hj_parts import check_hj
 from ...frontend.ast import System, next_not_in_ltl_ct
-from ..base import EXACT, UNDER, Direction, Registry, SystemProblem, problem_of, realize
+from ..base import (EXACT, UNDER, Direction, Realization, Registry, StaticOnly, SystemProblem,
+                    problem_of, realize)
 from ..resources import MemoryEstimate
+
+# A windowed solve reads its operands at times t .. t + span for every start t; a static,
+# time-invariant operand gives one solve whose intermediate values are every clipped window.
+# pre_for runs one (batched) solve per start time anyway, so its target may be any tube.
+_WHY = ("a temporal or time-varying operand needs one solve per start time of the window"
+        " (the sliding window), which hj does not do yet; use the hz backend")
+WINDOWED = {"until_for": StaticOnly(UNDER, _WHY), "always_for": StaticOnly(UNDER, _WHY),
+            "pre_for": StaticOnly(UNDER, _WHY, operands=(1, 2))}
 
 REGISTRY = Registry(
     backend="hj", domain="continuous",
@@ -24,7 +33,8 @@ REGISTRY = Registry(
                   " (logic ltl): use the hz backend"),
     rules={**realize(EXACT, "box", "halfspace", "universe", "empty", "complement", "intersect",
                      "union"),
-           **realize(UNDER, "reach", "rci")},  # the paper's convention for grid solutions
+           **realize(UNDER, "reach", "rci"),  # the paper's convention for grid solutions
+           **{op: Realization(how, op) for op, how in WINDOWED.items()}},
     unsupported={"tl.next": next_not_in_ltl_ct("hj's") + ": hj has no pre (use the hz backend)"})
 
 

@@ -40,7 +40,9 @@ REGISTRY = Registry(
                   " use the hj backend, or logic ltl"),
     rules={**realize(EXACT, "box", "halfspace", "universe", "empty", "complement", "intersect",
                      "union"),
-           **realize(_stepping, "pre", "until_d", "always_d", "always_until_d")})
+           # windowed: exact by the sliding window also over temporal operands
+           **realize(_stepping, "pre", "until_d", "always_d", "always_until_d", "until_for",
+                     "always_for", "pre_for")})
 
 
 class HZBackend:

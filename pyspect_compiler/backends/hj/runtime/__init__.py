@@ -19,9 +19,10 @@ from .policy import HJController, controller
 from .result import HJResult
 from .sets import box, complement, empty, halfspace, intersect, union, universe
 from .solver import rci, reach
+from .window import always_for, pre_for, until_for
 
 __all__ = [
-    "ACCURACIES", "DTYPES", "INTEGRATORS", "HJContext", "HJController", "HJResult", "box",
-    "complement", "controller", "empty", "halfspace", "intersect", "is_lead", "rci", "reach",
-    "realize", "union", "universe",
+    "ACCURACIES", "DTYPES", "INTEGRATORS", "HJContext", "HJController", "HJResult", "always_for",
+    "box", "complement", "controller", "empty", "halfspace", "intersect", "is_lead", "pre_for",
+    "rci", "reach", "realize", "union", "universe", "until_for",
 ]

@@ -11,11 +11,13 @@ from .policy import HZController, controller
 from .result import HZResult, realize
 from .sets import box, complement, empty, halfspace, intersect, union, universe
 from .temporal import always_d, always_until_d, pre, until_d
+from .window import always_for, pre_for, until_for
 from .zonotope import HybridZonotope
 
 __all__ = ["HZContext", "HZController", "HZResult", "HybridZonotope", "Tube", "always_d",
-           "always_until_d", "box", "complement", "controller", "empty", "halfspace", "intersect",
-           "is_lead", "pre", "realize", "union", "universe", "until_d"]
+           "always_for", "always_until_d", "box", "complement", "controller", "empty",
+           "halfspace", "intersect", "is_lead", "pre", "pre_for", "realize", "union", "universe",
+           "until_d", "until_for"]
 
 
 def is_lead() -> bool:
