@@ -20,6 +20,7 @@ from .backends.base import get_backend, typing_context
 from .diagnostics import CompileError
 from .frontend import parse
 from .frontend.ast import SpecFile
+from .frontend.windows import check_windows
 from .frontend.overrides import apply_overrides, backend_options
 from .ir.build import build_program
 from .ir.checker import Verdict, check
@@ -42,6 +43,7 @@ class Compiled:
     stages: Mapping[str, Program]
     verdicts: Mapping[str, Verdict] = field(default_factory=dict)
     allow_over: bool = False
+    warnings: tuple[CompileError, ...] = ()  # e.g. a window clipped at the horizon
     # the loaded program and its context per run() request: a second run() reuses them
     kept: dict = field(default_factory=dict, compare=False, repr=False)
 
@@ -142,6 +144,8 @@ def compile_spec(source: str | SpecFile, backend: str = "hj", spec: str | None =
     impl = get_backend(backend)
     opts = backend_options(spec_file, backend)
     logic = spec_file.logic or impl.default_logic
+    warnings = check_windows(spec_file, *impl.window_step(opts, spec_file.system,
+                                                          spec_file.horizon), only=spec)
     parsed = build_program(spec_file, backend, logic, spec)
     lowered = run_pipeline(parsed, passes or default_pipeline(logic), verify_each)
     rewrites = impl.passes(opts)  # the backend's own (hz: G (C U T) as one chain)
@@ -152,7 +156,7 @@ def compile_spec(source: str | SpecFile, backend: str = "hj", spec: str | None =
         error = CompileError(problem.message, problem.span, hint=problem.hint)
         verdicts = {n: Verdict(n, v.root, False, error) for n, v in verdicts.items()}
     stages = {"parsed": parsed, "lowered": lowered, "checked": checked}
-    return Compiled(spec_file, backend, opts, logic, stages, verdicts, allow_over)
+    return Compiled(spec_file, backend, opts, logic, stages, verdicts, allow_over, warnings)
 
 
 def _option_text(value: Any) -> str:

@@ -49,11 +49,12 @@ class CompileError(Exception):
         self.hint = hint
         self.notes = tuple(notes)
 
-    def render(self) -> str:
-        """The full diagnostic: location, message, source line with caret, notes, hint."""
+    def render(self, severity: str = "error") -> str:
+        """The full diagnostic: location, message, source line with caret, notes, hint
+        (`severity` "warning" for a diagnostic that does not stop the compiler)."""
         span = self.span
-        out = [f"{span.location()}: error: {self.message}" if span.line
-               else f"{span.file}: error: {self.message}"]
+        out = [f"{span.location()}: {severity}: {self.message}" if span.line
+               else f"{span.file}: {severity}: {self.message}"]
         text = span.source_line()
         if text:
             same_line = span.end_line == span.line

@@ -130,6 +130,10 @@ class Backend(Protocol):
         default pipeline and before the type check, so `pyspect ir --stage checked` shows
         what the runtime realizes."""
 
+    def window_step(self, options: Mapping[str, Any], system: System | None,
+                    horizon: float | None) -> tuple[float, str]:
+        """(step, its description): every window bound must be a whole number of steps."""
+
     def system_problem(self, system: System | None) -> SystemProblem | None:
         """Why this backend cannot handle `system` at all, or None."""
 

@@ -58,6 +58,8 @@ def backend_check(spec_file: SpecFile, args: argparse.Namespace) -> int:
         print(json.dumps([_verdict_json(compiled, v) for v in compiled.verdicts.values()],
                          indent=2))
     else:
+        for w in compiled.warnings:
+            print(w.render("warning"))
         for v in compiled.verdicts.values():
             print(_verdict_line(compiled, v))
             if v.error is not None:

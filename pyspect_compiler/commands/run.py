@@ -92,6 +92,8 @@ def compile_for(args: argparse.Namespace, backend: str) -> tuple[Compiled, float
     spec_file = with_shown_props(apply_overrides(parse_file(args.file), args.overrides),
                                  getattr(args, "show", None))
     compiled = compile_spec(spec_file, backend, allow_over=args.allow_over)
+    for w in compiled.warnings:
+        print(w.render("warning"), file=sys.stderr)
     return compiled, time.perf_counter() - start
 
 

@@ -52,6 +52,14 @@ class HJBackend:
     def passes(self, options: Mapping[str, Any]) -> str:
         return ""
 
+    def window_step(self, options: Mapping[str, Any], system: System | None,
+                    horizon: float | None) -> tuple[float, str]:
+        """The unit every window bound must be a multiple of: one time-sample interval."""
+        samples = int(options.get("time_samples", 41))
+        step = (horizon or 1.0) / (samples - 1)
+        return step, (f"the time-sample interval {step:g} s (horizon / (time_samples - 1),"
+                      f" time_samples = {samples})")
+
     def system_problem(self, system: System | None) -> SystemProblem | None:
         """Dynamics HJ cannot solve (discrete time, no closed-form optimal input), or None.
 

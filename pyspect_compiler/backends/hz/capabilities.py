@@ -61,6 +61,14 @@ class HZBackend:
         """G (C U T) as one Pre chain: an identity of tubes, so not with `tubes = false`."""
         return "fuse-always-until,dce" if self.tubes(options) else ""
 
+    def window_step(self, options: Mapping[str, Any], system: System | None,
+                    horizon: float | None) -> tuple[float, str]:
+        """The unit every window bound must be a multiple of: one step."""
+        if system is not None and system.time == "discrete":
+            return 1.0, "1 (a discrete system counts steps)"
+        dt = float(options.get("dt", 0.5))
+        return dt, f"dt = {dt:g}"
+
     def system_problem(self, system: System | None) -> SystemProblem | None:
         if system is None:
             return None
