@@ -20,8 +20,8 @@ from .backends.base import get_backend, typing_context
 from .diagnostics import CompileError
 from .frontend import parse
 from .frontend.ast import SpecFile
-from .frontend.windows import check_windows
 from .frontend.overrides import apply_overrides, backend_options
+from .frontend.windows import check_windows
 from .ir.build import build_program
 from .ir.checker import Verdict, check
 from .ir.core import Program, Value

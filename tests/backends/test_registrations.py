@@ -65,7 +65,7 @@ def test_generated_calls_come_from_the_registration():
     assert calls["always_d"] == "always_d" and "reach" not in calls
     assert set(get_backend("hj").registry.calls()) == {
         "box", "halfspace", "universe", "empty", "complement", "intersect", "union", "reach",
-        "rci"}
+        "rci", "until_for", "always_for", "pre_for"}
 
 
 def test_option_choices_come_from_the_schema_and_every_one_is_implemented():

@@ -15,8 +15,17 @@ from typing import Any
 
 from ...dynamics.hj_parts import check_hj
 from ...frontend.ast import System, next_not_in_ltl_ct
-from ..base import (EXACT, UNDER, Direction, Realization, Registry, StaticOnly, SystemProblem,
-                    problem_of, realize)
+from ..base import (
+    EXACT,
+    UNDER,
+    Direction,
+    Realization,
+    Registry,
+    StaticOnly,
+    SystemProblem,
+    problem_of,
+    realize,
+)
 from ..resources import MemoryEstimate
 
 # A windowed solve reads its operands at times t .. t + span for every start t; a static,
