@@ -17,7 +17,9 @@ by the operator in force:
   last (or ties), else the `U` itself (also `F b = true U b`: leaving the box);
 - `a W b`: as U, where the horizon witness never wins; `a R b`: `b W (a & b)`;
 - `X a`: a at k + 1, or the `X` itself at k when k is the last sample or outside
-  the box; the weak next (of `!X`) likewise, but it cannot fail at the end.
+  the box; the weak next (of `!X`) likewise, but it cannot fail at the end;
+- a windowed operator: itself, at the end of its window (every sample it reads
+  is known by then; a failure decided earlier is not looked for).
 
 So the part of a trace up to `when` already falsifies the formula. A node the
 tree reader introduced (no label) passes the naming to its parent (`self` = -1).
@@ -28,6 +30,7 @@ from __future__ import annotations
 import numpy as np
 
 from .evaluate import Evaluation
+from .temporal import window_ends
 from .tree import Label, Node
 
 SELF = -1
@@ -151,8 +154,15 @@ def explain_next(b: Blame, node: Node) -> Explained:
     return np.where(onward, later_t, b.samples), np.where(onward, later_w, SELF)
 
 
+def explain_window(b: Blame, node: Node) -> Explained:
+    _, hi = window_ends(b.ev.trace.times, node.window)
+    when = np.broadcast_to(np.maximum(hi, np.arange(hi.size)).astype(INDEX), b.samples.shape)
+    return when.copy(), np.full(b.samples.shape, SELF, dtype=INDEX)
+
+
 RULES = {"and": explain_and, "or": explain_or, "G": explain_always, "U": explain_until,
-         "W": explain_until, "R": explain_release, "X": explain_next, "WX": explain_next}
+         "W": explain_until, "R": explain_release, "X": explain_next, "WX": explain_next,
+         "Gw": explain_window, "Uw": explain_window, "Rw": explain_window}
 
 
 def first_failure(ev: Evaluation, root: Node,

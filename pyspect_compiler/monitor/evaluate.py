@@ -44,4 +44,11 @@ class Evaluation:
             return temporal.always(args[0])
         if op in ("X", "WX"):
             return temporal.next_step(args[0], self.box, strong=op == "X")
+        if node.window is not None:
+            ends = temporal.window_ends(self.trace.times, node.window)
+            if op == "Gw":
+                return temporal.always_within(args[0], self.box, ends)
+            if op == "Uw":
+                return temporal.until_within(*args, ends)
+            return temporal.release_within(*args, self.box, ends)
         return temporal.BINARY[op](*args)

@@ -11,9 +11,10 @@ Every node keeps a `Label`: the AST node (and polarity) it stands for, which is
 what a verdict names. Nodes the reading introduces (the `true` of `F a = true U
 a`, the conjunctions inside `<->`) have no label; blame never stops on them.
 
-A new operator (a windowed `F[a,b]`, DESIGN §12) is a reading here, with its
-dual (`!F[a,b] φ = G[a,b] !φ`), carrying its window on the Node; a truth
-function in temporal.py; and a rule in blame.py.
+A windowed operator (`F[a,b]`, `G[a,b]`, `U[a,b]`, `R[a,b]`) is read the same
+way, with its dual (`!F[a,b] φ = G[a,b] !φ`, `!(a U[a,b] b) = !a R[a,b] !b`),
+as the node `Gw`, `Uw` or `Rw` carrying its window (`F[a,b] b = true U[a,b] b`);
+temporal.py has its truth function, blame.py its rule.
 """
 
 from __future__ import annotations
@@ -52,6 +53,7 @@ class Node:
     children: tuple[Node, ...] = ()
     formula: A.Formula | None = None  # atom: the static formula; const: TrueF or FalseF
     negated: bool = False             # atom: its closed complement
+    window: tuple[float, float] | None = None  # Gw, Uw, Rw: [a, b] (b = inf: the horizon)
 
 
 TRUE = A.TrueF()
@@ -97,6 +99,8 @@ class Reader:
             return Node("atom", label, formula=f, negated=neg)
         if isinstance(f, A.Unary):
             return self.unary(f, neg, label)
+        if f.window is not None:
+            return BINARY[f.op](self, f.left, f.right, neg, label, window_of(f.window))
         return BINARY[f.op](self, f.left, f.right, neg, label)
 
     def unary(self, f: A.Unary, neg: bool, label: Label) -> Node:
@@ -104,9 +108,11 @@ class Reader:
         if f.op == "X":
             return Node("WX" if neg else "X", label, (arg,))
         always = (f.op == "G") != neg          # !F a = G !a, !G a = F !a
+        window = window_of(f.window)
         if always:
-            return Node("G", label, (arg,))
-        return Node("U", label, (const(True, None), arg))
+            return Node("G" if window is None else "Gw", label, (arg,), window=window)
+        return Node("U" if window is None else "Uw", label, (const(True, None), arg),
+                    window=window)
 
     def pair(self, left: A.Formula, lneg: bool, right: A.Formula, rneg: bool):
         return self.sub(left, lneg), self.sub(right, rneg)
@@ -132,12 +138,22 @@ def read_iff(r: Reader, a, b, neg: bool, label: Label) -> Node:
     return Node("or", label, (first, second))
 
 
-def read_until(r: Reader, a, b, neg: bool, label: Label) -> Node:
-    return Node("R" if neg else "U", label, r.pair(a, neg, b, neg))   # !(a U b) = !a R !b
+def window_of(window: A.Window | None) -> tuple[float, float] | None:
+    if window is None:
+        return None
+    return (window.lo.value, float("inf") if window.hi is None else window.hi.value)
 
 
-def read_release(r: Reader, a, b, neg: bool, label: Label) -> Node:
-    return Node("U" if neg else "R", label, r.pair(a, neg, b, neg))   # !(a R b) = !a U !b
+def read_until(r: Reader, a, b, neg: bool, label: Label, window=None) -> Node:
+    op = "R" if neg else "U"                                          # !(a U b) = !a R !b
+    return Node(op if window is None else op + "w", label, r.pair(a, neg, b, neg),
+                window=window)
+
+
+def read_release(r: Reader, a, b, neg: bool, label: Label, window=None) -> Node:
+    op = "U" if neg else "R"                                          # !(a R b) = !a U !b
+    return Node(op if window is None else op + "w", label, r.pair(a, neg, b, neg),
+                window=window)
 
 
 def read_weak_until(r: Reader, a, b, neg: bool, label: Label) -> Node:
