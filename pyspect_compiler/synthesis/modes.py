@@ -31,6 +31,10 @@ from ..ir.core import Program, Value
 KEEP_OPS = ("rci", "always_d", "always_until_d")  # always_until_d: G (C U T), one tube
 REACH_OPS = ("reach", "until_d")
 NEXT_OPS = ("pre",)
+# A deadline needs a clock per trajectory: after j steps of a window of m the set to
+# steer into is the window's own chain set (reach within m - j), not the op's tube at
+# t + j (reach within m again), in which a trajectory could wait forever.
+WINDOW_OPS = ("until_for", "always_for", "pre_for")
 
 
 @dataclass(frozen=True)
@@ -87,6 +91,11 @@ def build_machine(program: Program, spec: str) -> ModeMachine:
             index = _add(modes, Mode("choose", str(value), branches=branches))
         elif instr.op == "intersect" and len(temporal) == 1:
             index = entry(temporal[0])
+        elif instr.op in WINDOW_OPS:
+            raise CompileError(f"no policy for the bounded operator behind {instr.op} yet"
+                               f" (spec {spec!r})", instr.span,
+                               hint="a deadline needs a clock per trajectory, which the mode"
+                                    " machine does not keep; unbounded F, G, U have policies")
         else:
             raise CompileError(f"no policy for {instr.op} of {len(temporal)} temporal sets "
                                f"(spec {spec!r})", instr.span,
