@@ -19,10 +19,12 @@ import sys
 import time
 from typing import Any
 
+from ..backends.base import get_backend
 from ..backends.execute import no_such_spec, run_compiled
 from ..backends.hj.cache import enable_compilation_cache
 from ..backends.resources import format_bytes
 from ..backends.result import Report, SetResult
+from ..backends.window_cost import window_costs
 from ..compiler import Compiled, compile_spec
 from ..diagnostics import CompileError, Span
 from ..frontend import parse_file
@@ -154,6 +156,9 @@ def report(compiled: Compiled, name: str, result: SetResult | None, timing: dict
         return out, None
     sized = result.report()
     out.update(sized.fields)
+    step, _ = get_backend(compiled.backend).window_step(
+        compiled.options, compiled.spec_file.system, compiled.spec_file.horizon)
+    out["windows"] = window_costs(compiled.ir, name, step, compiled.spec_file.horizon or step)
     if getattr(args, "fraction", False) and out["fraction"] is None:
         out["fraction"] = result.fraction(grid_shape=_grid_for_fraction(compiled))
     if args.at:
@@ -183,6 +188,8 @@ def print_report(r: dict, sized: Report | None) -> None:
         print(f"  memory estimate {format_bytes(r['estimate_mb_per_device'] * 1e6)} on {where}")
     for line in sized.lines if sized else ():
         print(f"  {line}")
+    for line in r.get("windows", ()):
+        print(f"  window: {line}")
     if r["fraction"] is not None:
         print(f"  fraction of grid points inside at t=0: {r['fraction']:.4f}")
     if r["contains"] is not None:

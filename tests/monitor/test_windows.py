@@ -11,8 +11,8 @@ from hypothesis import strategies as st
 from pyspect_compiler.frontend import ast as A
 from pyspect_compiler.monitor import monitor_batch
 
-from .test_rtamt import BOX, IN_BOX_A, IN_BOX_B, PREDICATES, rtamt_verdicts, traces
 from .test_definitional import spec_of as spec_file
+from .test_rtamt import BOX, IN_BOX_A, IN_BOX_B, PREDICATES, rtamt_verdicts, traces
 from .traces import states
 
 
