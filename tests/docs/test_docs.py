@@ -118,3 +118,8 @@ def test_semantics_has_the_headings_and_the_type_rule_markers():
     semantics, rules = lines.index("## Semantics"), lines.index("## Type rules")
     begin = lines.index("<!-- type-rules:begin -->")
     assert semantics < rules < begin < lines.index("<!-- type-rules:end -->")
+
+
+def test_readme_shows_the_deadline_spec_whole():
+    (listing,) = code_blocks_after(README, "`specs/deadline.spec`, whole:", 1)
+    assert listing == (REPO / "specs" / "deadline.spec").read_text(encoding="utf-8")
