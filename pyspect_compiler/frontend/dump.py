@@ -7,7 +7,8 @@
 
 Scalar fields go on the node's line; child nodes and tuples of nodes go on
 their own lines, labelled with the field name. Only fields that take part in
-equality are shown, so two equal ASTs have the same dump.
+equality are shown, so two equal ASTs have the same dump; an optional field at its
+default None (an operator's absent window) is left out.
 """
 
 from __future__ import annotations
@@ -22,8 +23,10 @@ def is_node(value: object) -> bool:
 
 
 def shown_fields(node: object) -> list[tuple[str, object]]:
+    """Fields in equality, less an optional one left at its default None (a window)."""
     return [(f.name, getattr(node, f.name)) for f in dataclasses.fields(node)
-            if f.compare and f.name not in SKIPPED]
+            if f.compare and f.name not in SKIPPED
+            and not (f.default is None and getattr(node, f.name) is None)]
 
 
 def scalar(value: object) -> bool:

@@ -34,6 +34,8 @@ def check_windows(spec_file: A.SpecFile, step: float, step_name: str,
     """Warnings for bounds past the horizon; a CompileError for a bound off the step grid."""
     warnings = []
     horizon = spec_file.horizon
+    if horizon is None:
+        return ()  # building the program reports the missing horizon at the window
     for spec in spec_file.specs:
         if only is not None and spec.name != only:
             continue
