@@ -87,7 +87,7 @@ def test_backend_check_compiles_the_file_with_its_overrides(monkeypatch, capsys)
 
     def fake_compile(spec_file, backend, allow_over=False):
         calls.append((spec_file, backend, allow_over))
-        return types.SimpleNamespace(verdicts={})
+        return types.SimpleNamespace(verdicts={}, warnings=())
 
     monkeypatch.setattr("pyspect_compiler.commands.check.compile_spec", fake_compile)
     assert main(["check", DI, "--backend", "hz", "--allow-over", "--set", "hz.dt=0.25"]) == 0
