@@ -6,7 +6,7 @@ from pyspect_compiler.backends.base import BACKEND_NAMES, get_backend
 from pyspect_compiler.diagnostics import CompileError
 from pyspect_compiler.ir.approx import Approx
 from pyspect_compiler.ir.ops import OPS
-from pyspect_compiler.ir.typing import Unsupported
+from pyspect_compiler.ir.typing import StaticOnly, Unsupported
 
 OPTIONS = [{}, {"reduction": "under"}, {"tubes": False}]
 
@@ -17,8 +17,8 @@ def test_every_op_is_covered(name, options):
     table = get_backend(name).capabilities(options)
     assert set(table) == set(OPS)
     for op, direction in table.items():
-        assert isinstance(direction, Approx | Unsupported), op
-        if isinstance(direction, Unsupported):
+        assert isinstance(direction, Approx | Unsupported | StaticOnly), op
+        if isinstance(direction, Unsupported | StaticOnly):
             assert direction.reason
 
 

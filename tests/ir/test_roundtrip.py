@@ -29,6 +29,12 @@ predicates = st.one_of(
 bounds = st.lists(st.tuples(st.sampled_from(NAMES[:3]), numbers, numbers), max_size=3,
                   unique_by=lambda b: b[0]).map(
     lambda bs: tuple((n, min(a, b), max(a, b)) for n, a, b in bs))
+# attribute values of the ops with operands, by kind (X's strong, a window, a span)
+INNER_ATTRS = {
+    "bool": st.booleans(),
+    "float": numbers.map(abs),
+    "interval": st.tuples(numbers, numbers).map(lambda ab: (min(ab), max(ab))),
+}
 LEAF_ATTRS = {
     "box": bounds.map(lambda b: (("bounds", b),)),
     "halfspace": st.builds(lambda c, b: (("coeffs", c), ("bound", b)), coeffs, numbers),
@@ -57,7 +63,7 @@ def programs(draw):
             op = draw(st.sampled_from(INNER))
             n = draw(st.integers(2, 4)) if OPS[op].nary else len(OPS[op].operands)
             operands = tuple(draw(st.sampled_from(values)) for _ in range(n))
-            attrs = (("strong", draw(st.booleans())),) if OPS[op].attrs else ()
+            attrs = tuple((key, draw(INNER_ATTRS[kind])) for key, kind in OPS[op].attrs)
             values.append(b.emit(op, operands, attrs))
         b.end_block(draw(st.sampled_from(values)))
     return b.program()
