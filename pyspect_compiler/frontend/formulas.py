@@ -65,10 +65,7 @@ def resolve_window(window: A.Window | None, scope: Scope) -> A.Window | None:
 
 
 def _bound(expr: A.Expr, scope: Scope) -> A.Num:
-    value = fold(expr, scope)
-    if not isinstance(value, A.Num):  # numbers_only already refused every variable
-        raise CompileError("a window bound must be a constant", expr.span,
-                           hint="use numbers and constants, e.g. [0, t_max]")
+    value = fold(expr, scope)  # a Num: the scope refuses every variable, at its name
     return value
 
 

@@ -9,7 +9,7 @@ from pathlib import Path
 import pytest
 
 import pyspect_compiler
-from pyspect_compiler import CompileError, parse
+from pyspect_compiler import CompileError, compile_spec, parse
 from pyspect_compiler.frontend import parse_file
 from pyspect_compiler.frontend.overrides import apply_overrides
 
@@ -55,6 +55,9 @@ CASES = [
      "proposition 'p' refers to itself (p -> q -> r -> p)"),
     ("prop p = p | true;", 1, 10, "proposition 'p' refers to itself (p -> p)"),
     ("prop p = G true;", 1, 10, "temporal operator G (always) in a proposition"),
+    # windows (tests/frontend/test_windows.py has more)
+    ("prop p = true;\nspec s = F[-1, 2] p;", 2, 12, "negative window bound -1"),
+    ("prop p = true;\nspec s = p U[3:1] p;", 2, 13, "empty window [3, 1]"),
     # system
     ("system s { state x in [0, 1]; state y in [0, 1]; x' = y; }", 1, 31,
      "state 'y' has no equation"),
@@ -152,8 +155,12 @@ def outside_parse_messages(tmp_path: Path) -> list[str]:
     attempts = [lambda: parse_file(str(latin1)), lambda: parse_file(str(tmp_path / "none")),
                 lambda: apply_overrides(spec_file, ["hj.grid="]),
                 lambda: apply_overrides(spec_file, ["grid"]),
-                lambda: spec_file.spec("nope")]
-    return [pytest.raises(CompileError, attempt).value.message for attempt in attempts]
+                lambda: spec_file.spec("nope"),
+                lambda: compile_spec(parse(SYS + "prop p = true;\nspec s = F[0, 0.3] p;\n"
+                                           "horizon 1;"), "hz")]
+    clipped = compile_spec(parse(SYS + "prop p = true;\nspec s = F[0, 2] p;\nhorizon 1;"), "hz")
+    return ([pytest.raises(CompileError, attempt).value.message for attempt in attempts]
+            + [w.message for w in clipped.warnings])
 
 
 # Lark's last resort, for an UnexpectedInput that is neither a token nor the end of the
