@@ -18,8 +18,9 @@ by the operator in force:
 - `a W b`: as U, where the horizon witness never wins; `a R b`: `b W (a & b)`;
 - `X a`: a at k + 1, or the `X` itself at k when k is the last sample or outside
   the box; the weak next (of `!X`) likewise, but it cannot fail at the end;
-- a windowed operator: itself, at the end of its window (every sample it reads
-  is known by then; a failure decided earlier is not looked for).
+- a windowed operator: itself, at the last sample its truth reads (its window's
+  end, or later where its operands read further); a failure decided earlier is not
+  looked for.
 
 So the part of a trace up to `when` already falsifies the formula. A node the
 tree reader introduced (no label) passes the naming to its parent (`self` = -1).
@@ -155,9 +156,29 @@ def explain_next(b: Blame, node: Node) -> Explained:
 
 
 def explain_window(b: Blame, node: Node) -> Explained:
-    _, hi = window_ends(b.ev.trace.times, node.window)
-    when = np.broadcast_to(np.maximum(hi, np.arange(hi.size)).astype(INDEX), b.samples.shape)
+    when = np.broadcast_to(reads_up_to(node, b.ev.trace.times).astype(INDEX), b.samples.shape)
     return when.copy(), np.full(b.samples.shape, SELF, dtype=INDEX)
+
+
+def reads_up_to(node: Node, times: np.ndarray) -> np.ndarray:
+    """(K,) the last sample the node's truth at each sample reads: a prefix up to it
+    decides the node (an unbounded temporal operator reads to the end)."""
+    k = times.size
+    here = np.arange(k)
+    if node.op in ("const", "atom"):
+        return here
+    kids = [reads_up_to(child, times) for child in node.children]
+    if node.op in ("and", "or"):
+        return np.maximum.reduce(kids)
+    if node.op in ("X", "WX"):
+        return np.append(kids[0][1:], k - 1)
+    if node.window is None:
+        return np.full(k, k - 1)
+    _, hi = window_ends(times, node.window)
+    last = np.maximum(hi, here)  # the window's end (an empty window: the box up to it)
+    deepest = np.maximum.reduce(kids)
+    ahead = np.maximum.accumulate(deepest)  # reads of the children at samples up to j
+    return np.maximum(last, ahead[last])
 
 
 RULES = {"and": explain_and, "or": explain_or, "G": explain_always, "U": explain_until,
