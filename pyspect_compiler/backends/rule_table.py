@@ -9,7 +9,7 @@ from pathlib import Path
 from ..ir.approx import Approx
 from ..ir.attrs import KINDS
 from ..ir.ops import OPS, OpDef
-from .base import BACKEND_NAMES, Registry, get_backend
+from .base import BACKEND_NAMES, Registry, StaticOnly, get_backend
 
 BEGIN, END = "<!-- type-rules:begin -->", "<!-- type-rules:end -->"
 
@@ -34,6 +34,10 @@ def _backend_cell(registry: Registry, op: str) -> str:
             return f"no ({OPS[op].domain}-time op)"
         return f"no: {registry.reason_shown(op)}"
     d = rule.direction
+    if isinstance(d, StaticOnly):
+        which = "operands" if d.operands is None else ", ".join(
+            OPS[op].operands[k] for k in d.operands)
+        return f"{d.direction} when its {which} are static and time-invariant; else no: {d.reason}"
     return str(d) if isinstance(d, Approx) else _summary(d)
 
 

@@ -113,8 +113,8 @@ def invariant(ops, attrs, ctx):
 
 
 def delayed(ops, attrs, ctx):
-    """pre_for(target, constraint, escape): a reach whose targets are the escape (before
-    the delay's end) and the target (at it)."""
+    """as reach, with the escape joined in (and, temporal under a disturbance, under): a
+    reach whose targets are the escape before the delay's end and the target at it"""
     target, constraint, escape = ops
     approx, why = reach((target, constraint), attrs, ctx)
     if escape.temporal and ctx.disturbance:
