@@ -9,7 +9,11 @@ def __getattr__(name: str):
     if name in ("compile_spec", "Compiled"):
         from . import compiler
         return getattr(compiler, name)
+    if name == "Workspace":
+        from .workspace import Workspace
+        return Workspace
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
-__all__ = ["CompileError", "Compiled", "Span", "compile_spec", "parse", "parse_formula"]
+__all__ = ["CompileError", "Compiled", "Span", "Workspace", "compile_spec", "parse",
+           "parse_formula"]

@@ -21,6 +21,7 @@ from .diagnostics import CompileError
 from .frontend import parse
 from .frontend.ast import SpecFile
 from .frontend.overrides import apply_overrides, backend_options
+from .frontend.params import Decisions
 from .ir.build import build_program
 from .ir.checker import Verdict, check
 from .ir.core import Program, Value
@@ -42,6 +43,7 @@ class Compiled:
     stages: Mapping[str, Program]
     verdicts: Mapping[str, Verdict] = field(default_factory=dict)
     allow_over: bool = False
+    guards: tuple[tuple[str, bool], ...] = ()  # param comparisons it relied on (frontend/params)
     # the loaded program and its context per run() request: a second run() reuses them
     kept: dict = field(default_factory=dict, compare=False, repr=False)
 
@@ -142,17 +144,20 @@ def compile_spec(source: str | SpecFile, backend: str = "hj", spec: str | None =
     impl = get_backend(backend)
     opts = backend_options(spec_file, backend)
     logic = spec_file.logic or impl.default_logic
-    parsed = build_program(spec_file, backend, logic, spec)
-    lowered = run_pipeline(parsed, passes or default_pipeline(logic), verify_each)
-    rewrites = impl.passes(opts)  # the backend's own (hz: G (C U T) as one chain)
-    realized = run_pipeline(lowered, rewrites, verify_each) if rewrites else lowered
-    checked, verdicts = check(realized, typing_context(impl, opts, spec_file.system), allow_over)
+    with Decisions() as decided:  # comparisons of params that the passes and checker make
+        parsed = build_program(spec_file, backend, logic, spec)
+        lowered = run_pipeline(parsed, passes or default_pipeline(logic), verify_each)
+        rewrites = impl.passes(opts)  # the backend's own (hz: G (C U T) as one chain)
+        realized = run_pipeline(lowered, rewrites, verify_each) if rewrites else lowered
+        checked, verdicts = check(realized, typing_context(impl, opts, spec_file.system),
+                                  allow_over)
     problem = impl.system_problem(spec_file.system)
     if problem is not None:
         error = CompileError(problem.message, problem.span, hint=problem.hint)
         verdicts = {n: Verdict(n, v.root, False, error) for n, v in verdicts.items()}
     stages = {"parsed": parsed, "lowered": lowered, "checked": checked}
-    return Compiled(spec_file, backend, opts, logic, stages, verdicts, allow_over)
+    guards = tuple(dict.fromkeys(spec_file.guards + decided.guards))
+    return Compiled(spec_file, backend, opts, logic, stages, verdicts, allow_over, guards)
 
 
 def _option_text(value: Any) -> str:

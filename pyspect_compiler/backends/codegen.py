@@ -20,6 +20,7 @@ import types
 from collections.abc import Mapping, Sequence
 from typing import Any
 
+from ..frontend.params import mentions_param
 from ..ir.attrs import KINDS
 from ..ir.core import Instr, Program, Value
 from ..ir.ops import OPS
@@ -80,7 +81,10 @@ def emit_program_fn(program: Program, specs: Sequence[str],
              '    """One line per IR instruction; returns spec name -> set, and each IR value',
              "    named in `nodes` ('%0') under its name: a policy reads the sets of a spec's",
              '    temporal nodes, not only its root."""']
-    lines += [emit_instr(i, calls) for i in program_instrs(program, specs)]
+    instrs = program_instrs(program, specs)
+    if uses_params(instrs):
+        lines.append("    P = ctx.params  # the `param`s: arguments of the program, not literals")
+    lines += [emit_instr(i, calls) for i in instrs]
     roots = ", ".join(f"{s!r}: {value_name(program.block(s).root)}" for s in specs)
     lines.append("    kept = locals()")
     lines.append(f"    return {{{roots}, **{{n: kept['v_' + n[1:]] for n in nodes}}}}")
@@ -141,6 +145,31 @@ def load_module(source: str, name: str = "pyspect_generated") -> types.ModuleTyp
     module.__dict__["__file__"] = f"<{name}>"
     exec(compile(source, f"<{name}>", "exec"), module.__dict__)  # noqa: S102 - our own output
     return module
+
+
+def params_block(declared: Mapping[str, float], guards: Sequence[tuple[str, bool]],
+                 fixed: Mapping[str, str]) -> str:
+    """PARAMS, GUARDS and FIXED of a program with `param`s (backends/params.py), or ""."""
+    if not declared:
+        return ""
+    lines = [f"PARAMS = {{{', '.join(f'{k!r}: {float(v)!r}' for k, v in declared.items())}}}",
+             "# comparisons of params the compiler made; values that flip one are refused",
+             "GUARDS = ("]
+    lines += [f"    ({text!r}, {outcome!r}, lambda P: {text})," for text, outcome in guards]
+    lines += [")", f"FIXED = {dict(fixed)!r}  # params folded into numbers when compiling"]
+    return "\n".join(lines)
+
+
+def uses_params(instrs: Sequence[Instr]) -> bool:
+    return any(mentions_param(x) for i in instrs for _, v in i.attrs for x in _numbers(v))
+
+
+def _numbers(value: Any):
+    if isinstance(value, tuple):
+        for item in value:
+            yield from _numbers(item)
+    elif isinstance(value, float):
+        yield value
 
 
 def literal(value: Any) -> str:

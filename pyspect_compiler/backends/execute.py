@@ -5,14 +5,14 @@ from __future__ import annotations
 
 import importlib
 import time
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
 from ..diagnostics import CompileError
 from ..frontend.ast import no_spec_named
 from .base import get_backend
-from .codegen import emit_module, load_module
+from .codegen import emit_module, load_module, params_block
 
 
 def no_such_spec(compiled: Any, name: str, known: Sequence[str]) -> CompileError:
@@ -35,6 +35,17 @@ def accepted_specs(compiled: Any, specs: Sequence[str] | None = None) -> list[st
 def emit(compiled: Any, specs: Sequence[str] | None = None) -> str:
     """The generated Python module for the given (accepted) specs."""
     names = accepted_specs(compiled, specs)
+    prelude, calls = prelude_and_calls(compiled)
+    return emit_module(compiled.ir, names, compiled.spec_file.path, compiled.backend, prelude,
+                       calls)
+
+
+def prelude_and_calls(compiled: Any, declared: Mapping[str, float] | None = None
+                      ) -> tuple[str, dict[str, str]]:
+    """The backend's prelude of a generated module, and its op -> runtime function table.
+
+    `declared` replaces the params' values written into the module (PARAMS): a workspace
+    writes the file's own values, so that a `set` gives the same text and program."""
     spec_file = compiled.spec_file
     if spec_file.system is None:
         raise CompileError("a program needs a system block", spec_file.span,
@@ -43,9 +54,10 @@ def emit(compiled: Any, specs: Sequence[str] | None = None) -> str:
         raise CompileError("a program needs a horizon", spec_file.span,
                            hint="add `horizon T;` (seconds, or steps for a discrete system)")
     backend = importlib.import_module(f".{compiled.backend}.codegen", __package__)
-    prelude = backend.prelude(spec_file, compiled.options)
-    calls = get_backend(compiled.backend).registry.calls()
-    return emit_module(compiled.ir, names, spec_file.path, compiled.backend, prelude, calls)
+    values = spec_file.params if declared is None else declared
+    block = params_block(values, compiled.guards, backend.fixed_params(spec_file))
+    prelude = backend.prelude(spec_file, compiled.options, block)
+    return prelude, get_backend(compiled.backend).registry.calls()
 
 
 @dataclass

@@ -40,5 +40,5 @@ def to_python(expr: Expr, name_of: Callable[[str], str] | None = None,
     `x ** 3` stays exact for negative x.
     """
     style = ExprStyle(op=lambda op: " ** " if op == "^" else f" {op} ", exact=False,
-                      name_of=name_of or str, call=_python_call(module))
+                      name_of=name_of or str, call=_python_call(module), params=True)
     return render_expr(expr, style)

@@ -4,12 +4,14 @@ from __future__ import annotations
 
 import os
 from collections.abc import Mapping
+from dataclasses import replace
 from pathlib import Path
 
 from ..diagnostics import CompileError, Span
 from ..utils import gc_paused
 from . import ast
 from .formulas import FormulaRules, check_prop_cycles, resolve_formula
+from .params import Decisions
 from .resolve import predicate_scope, resolve_file
 from .syntax import parse_ast
 
@@ -32,24 +34,30 @@ def names_a_file(text: str) -> bool:
     return "\n" not in text and len(text) < 4096 and os.path.isfile(text)
 
 
-def parse(text_or_path: str | os.PathLike, filename: str | None = None) -> ast.SpecFile:
-    """The resolved SpecFile of spec text, or of the file it names."""
+def parse(text_or_path: str | os.PathLike, filename: str | None = None,
+          params: Mapping[str, float] | None = None) -> ast.SpecFile:
+    """The resolved SpecFile of spec text, or of the file it names; `params` gives
+    declared `param`s other values."""
     if isinstance(text_or_path, os.PathLike) or names_a_file(text_or_path):
         path = os.fspath(text_or_path)
-        return parse_text(read_spec(path), filename or path)
-    return parse_text(text_or_path, filename or "<string>")
+        return parse_text(read_spec(path), filename or path, params)
+    return parse_text(text_or_path, filename or "<string>", params)
 
 
-def parse_file(path: str | os.PathLike) -> ast.SpecFile:
+def parse_file(path: str | os.PathLike,
+               params: Mapping[str, float] | None = None) -> ast.SpecFile:
     """The resolved SpecFile of the file at `path` (the CLI's entry: a path is never text)."""
-    return parse_text(read_spec(path), os.fspath(path))
+    return parse_text(read_spec(path), os.fspath(path), params)
 
 
-def parse_text(text: str, filename: str) -> ast.SpecFile:
+def parse_text(text: str, filename: str,
+               params: Mapping[str, float] | None = None) -> ast.SpecFile:
     """Parse and resolve spec text; every problem is a CompileError with a span."""
     def run() -> ast.SpecFile:
         items = parse_ast(text, filename)
-        return resolve_file(items, filename, text)
+        with Decisions() as decided:
+            spec_file = resolve_file(items, filename, text, params)
+        return replace(spec_file, guards=decided.guards) if decided.guards else spec_file
 
     with gc_paused():
         return guard_depth(run, filename, text)

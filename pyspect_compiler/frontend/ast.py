@@ -184,6 +184,7 @@ class ConstDecl:
     expr: Expr
     value: float  # folded value (nan before resolution)
     span: Span = span_field()
+    param: bool = False  # `param NAME = value;`: an argument of the generated program
 
 
 @dataclass(frozen=True)
@@ -272,6 +273,13 @@ class SpecFile:
     source: str = field(default="", compare=False, repr=False)
     logic_span: Span = span_field()
     horizon_span: Span = span_field()
+    # comparisons of `param`s the front end made (frontend/params.py): (source, outcome)
+    guards: tuple[tuple[str, bool], ...] = field(default=(), compare=False, repr=False)
+
+    @property
+    def params(self) -> dict[str, float]:
+        """The declared params and their values."""
+        return {c.name: float(c.value) for c in self.consts if c.param}
 
     def prop(self, name: str) -> PropDecl:
         return next(p for p in self.props if p.name == name)

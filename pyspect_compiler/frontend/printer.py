@@ -9,6 +9,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 from . import ast as A
+from .params import ParamValue
 from .precedence import ladder, rank
 
 # Binding strength (1 loosest) and associativity, read from the grammar's ladder.
@@ -41,6 +42,7 @@ class ExprStyle:
     exact: bool = True
     name_of: Callable[[str], str] = str
     call: Callable[[str, list[str]], str] = lambda f, args: f"{f}({', '.join(args)})"
+    params: bool = False  # a `param` as its source over P (generated programs), not its value
 
 
 SPEC_TEXT = ExprStyle()
@@ -62,6 +64,8 @@ def render_expr(e: A.Expr, style: ExprStyle = SPEC_TEXT) -> str:
         return f"({text})" if parens else text
 
     if isinstance(e, A.Num):
+        if style.params and isinstance(e.value, ParamValue):
+            return e.value.source  # read from P when the program runs (frontend/params.py)
         if str(e.value).startswith("-"):  # printed as a negation, which resolution folds back
             return "-" + format_number(-e.value)
         return format_number(e.value)

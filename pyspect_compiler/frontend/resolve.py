@@ -9,12 +9,14 @@ and backend blocks are validated against options.py (the schema).
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 
 from .. import options as backend_schema
 from ..diagnostics import CompileError, Span
 from . import ast as A
 from .fold import ROLE_WORDS, Scope, fold, numbers_only
 from .formulas import FormulaRules, check_prop_cycles, resolve_formula
+from .params import ParamValue, check_overrides, param
 from .syntax import keywords
 from .system import resolve_system
 from .transform import BackendItem, Declared, HorizonItem, LogicItem, SystemItem
@@ -79,14 +81,29 @@ def single(items: tuple, cls: type, what: str) -> object | None:
     return found[0] if found else None
 
 
-def resolve_consts(items: tuple, kinds: dict[str, str]) -> tuple[A.ConstDecl, ...]:
+def resolve_consts(items: tuple, kinds: dict[str, str],
+                   params: Mapping[str, float] | None = None) -> tuple[A.ConstDecl, ...]:
+    """Fold constants in order; a param's value is a ParamValue (frontend/params.py), its
+    declared value unless `params` gives another."""
     consts: dict[str, float] = {}
     out = []
-    for decl in (i for i in items if isinstance(i, A.ConstDecl)):
+    decls = [i for i in items if isinstance(i, A.ConstDecl)]
+    if params:
+        check_overrides({d.name for d in decls if d.param}, params,
+                        next((d.span for d in decls), A.UNKNOWN_SPAN))
+    for decl in decls:
         scope = Scope(kinds, dict(consts), frozenset(), numbers_only("a constant"))
         value = fold(decl.expr, scope)
-        consts[decl.name] = value.value
-        out.append(A.ConstDecl(decl.name, value, value.value, decl.span))
+        number = value.value
+        if decl.param:
+            if isinstance(number, ParamValue):
+                raise CompileError(f"param '{decl.name}' is defined by another param",
+                                   decl.expr.span,
+                                   hint="give a param a number; derive the rest in the text")
+            number = param(decl.name, (params or {}).get(decl.name, number))
+            value = A.Num(number, value.span)
+        consts[decl.name] = number
+        out.append(A.ConstDecl(decl.name, value, number, decl.span, param=decl.param))
     return tuple(out)
 
 
@@ -152,10 +169,11 @@ def resolve_backends(items: tuple, system: A.System | None) -> tuple[A.BackendBl
     return tuple(out)
 
 
-def resolve_file(declared: tuple, path: str, source: str) -> A.SpecFile:
+def resolve_file(declared: tuple, path: str, source: str,
+                 params: Mapping[str, float] | None = None) -> A.SpecFile:
     kinds = check_names(declared)
     items = unwrap(declared)
-    consts = resolve_consts(items, kinds)
+    consts = resolve_consts(items, kinds, params)
     const_values = {c.name: c.value for c in consts}
     system_item = single(items, SystemItem, "system")
     system = resolve_system(system_item, kinds, const_values) if system_item else None

@@ -167,7 +167,7 @@ def describe(expected: set[str]) -> str:
     if expected >= EXPRESSION_STARTERS:
         return "an expression"
     if expected & DECLARATION_STARTERS:
-        return "a declaration (logic, const, system, prop, spec, horizon, backend)"
+        return "a declaration (logic, const, param, system, prop, spec, horizon, backend)"
     if "STRING" in expected:
         return "an option value (a number, a name, a string, true/false or a list)"
     if "QUOTE" in expected:

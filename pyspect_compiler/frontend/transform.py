@@ -235,6 +235,10 @@ class AstBuilder:
         return Declared(A.ConstDecl(str(name), as_expr(expr), math.nan, self._span(meta)),
                         self._span(name))
 
+    def param_decl(self, meta, name, expr):
+        return Declared(A.ConstDecl(str(name), as_expr(expr), math.nan, self._span(meta),
+                                    param=True), self._span(name))
+
     def prop_decl(self, meta, name, body):
         return Declared(A.PropDecl(str(name), as_formula(body), self._span(meta)), self._span(name))
 

@@ -12,6 +12,7 @@ from dataclasses import dataclass
 
 from ..diagnostics import CompileError
 from ..frontend import ast
+from ..frontend.params import as_number
 from ..frontend.printer import format_number
 
 Coeffs = tuple[tuple[str, float], ...]
@@ -67,7 +68,7 @@ def predicate_names(pred: Predicate) -> set[str]:
 def affine_of(expr: ast.Expr) -> Affine:
     """The affine form of a resolved arithmetic expression over states and `t`."""
     if isinstance(expr, ast.Num):
-        return Affine((), float(expr.value))
+        return Affine((), as_number(expr.value))
     if isinstance(expr, ast.Var):
         if expr.role not in ("state", "time"):
             raise CompileError(f"a predicate cannot mention the {expr.role} `{expr.name}`",

@@ -25,6 +25,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
+from ..frontend.params import number_source
 from ..frontend.printer import format_number
 from .affine import Affine, Chain, Interval, format_predicate, predicate_names
 
@@ -113,7 +114,7 @@ def _no_python(value: Any) -> str:
 
 KINDS: dict[str, AttrKind] = {k.name: k for k in (
     AttrKind("float", lambda v: isinstance(v, float), format_number, _decode_float,
-             lambda v: v, lambda v: repr(float(v))),
+             lambda v: v, number_source),
     AttrKind("int", lambda v: isinstance(v, int) and not isinstance(v, bool), str,
              _decode_int, lambda v: v, repr),
     AttrKind("bool", lambda v: isinstance(v, bool), lambda v: "true" if v else "false",
@@ -123,17 +124,17 @@ KINDS: dict[str, AttrKind] = {k.name: k for k in (
     AttrKind("interval",
              lambda v: isinstance(v, tuple) and len(v) == 2 and v[0] <= v[1],
              lambda v: f"[{format_number(v[0])}, {format_number(v[1])}]", _decode_interval,
-             list, lambda v: f"({float(v[0])!r}, {float(v[1])!r})"),
+             list, lambda v: f"({number_source(v[0])}, {number_source(v[1])})"),
     AttrKind("bounds",
              lambda v: isinstance(v, tuple) and all(len(b) == 3 and b[1] <= b[2] for b in v),
              lambda v: _map_text(((s, (lo, hi)) for s, lo, hi in v),
                                  lambda b: f"[{format_number(b[0])}, {format_number(b[1])}]"),
              _decode_bounds, lambda v: {s: [lo, hi] for s, lo, hi in v},
              lambda v: _py_map(((s, (lo, hi)) for s, lo, hi in v),
-                               lambda b: f"({float(b[0])!r}, {float(b[1])!r})")),
+                               lambda b: f"({number_source(b[0])}, {number_source(b[1])})")),
     AttrKind("coeffs", lambda v: isinstance(v, tuple) and all(len(c) == 2 for c in v),
              lambda v: _map_text(v, format_number), _decode_coeffs, dict,
-             lambda v: _py_map(v, lambda c: repr(float(c))),
+             lambda v: _py_map(v, number_source),
              mentions_time=lambda v: any(name == "t" for name, _ in v)),
     AttrKind("pred", lambda v: isinstance(v, Interval | Chain),
              lambda v: _json.dumps(format_predicate(v)), _decode_pred, format_predicate,

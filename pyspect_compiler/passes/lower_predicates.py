@@ -16,6 +16,7 @@ A comparison without variables folds to universe or empty.
 from __future__ import annotations
 
 from ..diagnostics import CompileError
+from ..frontend.params import as_number
 from ..ir.affine import Affine, Chain, Interval
 from ..ir.builder import Builder
 from ..ir.core import Instr, Program, Value
@@ -73,12 +74,12 @@ def _set_of(b: Builder, constraints: list[Constraint] | None, span) -> Value:
             k, limit = (0, max) if c < 0 else (1, min)
             pair[k] = c * bound if pair[k] is None else limit(pair[k], c * bound)
     box = {n: lh for n, lh in bounds.items() if None not in lh}
-    parts = [b.emit("halfspace", (), (("coeffs", coeffs), ("bound", float(bound))), span)
+    parts = [b.emit("halfspace", (), (("coeffs", coeffs), ("bound", as_number(bound))), span)
              for coeffs, bound in constraints if not _in_box(coeffs, box)]
     if box:
         if any(lo > hi for lo, hi in box.values()):
             return b.emit("empty", span=span)
-        bounds_attr = tuple((n, float(lo), float(hi)) for n, (lo, hi) in box.items())
+        bounds_attr = tuple((n, as_number(lo), as_number(hi)) for n, (lo, hi) in box.items())
         parts.insert(0, b.emit("box", (), (("bounds", bounds_attr),), span))
     if not parts:
         return b.emit("universe", span=span)

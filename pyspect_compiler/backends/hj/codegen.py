@@ -13,6 +13,7 @@ from typing import Any
 from ...dynamics.hj_parts import affine_parts, hj_rhs
 from ...dynamics.text import to_python
 from ...frontend.ast import Expr, SpecFile, System
+from ...frontend.params import number_source, params_in
 from ..codegen import literal, py_name, unpack
 from .layout import describe, shard_axis
 
@@ -56,8 +57,8 @@ def _dynamics(system: System) -> tuple[str, str]:
 
 
 def _bounds(decls) -> str:
-    lo = ", ".join(repr(float(d.lo)) for d in decls)
-    hi = ", ".join(repr(float(d.hi)) for d in decls)
+    lo = ", ".join(number_source(d.lo) for d in decls)
+    hi = ", ".join(number_source(d.hi) for d in decls)
     return f"np.array([{lo}], dtype=float), np.array([{hi}], dtype=float)"
 
 
@@ -70,20 +71,10 @@ def _layout(system: System, options: Mapping[str, Any]) -> tuple[str, str]:
     return axis, describe(names, shape, options.get("devices", 1), axis)
 
 
-def prelude(spec_file: SpecFile, options: Mapping[str, Any]) -> str:
-    system, horizon = spec_file.system, spec_file.horizon
+def _system(system: System) -> str:
     src, kwargs = _dynamics(system)
     names = lambda decls: literal(tuple(d.name for d in decls))  # noqa: E731
-    opts = ", ".join(f"{k}={literal(options[k])}" for k in RUNTIME_OPTIONS if k in options)
-    layout = _layout(system, options)
-    return f'''import jax.numpy as jnp
-import numpy as np
-
-from pyspect_compiler.backends.hj import runtime as rt
-from pyspect_compiler.dynamics.model import HJSystem, on_grid
-
-# system {system.name}
-{src}
+    return f'''{src}
 
 STATE_LO, STATE_HI = {_bounds(system.states)}
 U_LO, U_HI = {_bounds(system.inputs)}
@@ -93,14 +84,47 @@ SYSTEM = HJSystem(
     dist_names={names(system.disturbances)}, state_lo=STATE_LO, state_hi=STATE_HI,
     periodic={literal(tuple(bool(s.periodic) for s in system.states))},
     u_lo=U_LO, u_hi=U_HI, d_lo=D_LO, d_hi=D_HI,
-    {kwargs})
+    {kwargs})'''
 
 
-def CONTEXT(progress=None):
-    """progress(solve, done, total) is called after each time sample of a big solve."""
+def fixed_params(spec_file: SpecFile) -> dict[str, str]:
+    """Params of the state box or the horizon, which shape the grid and the time samples;
+    the dynamics' functions and input bounds read P when a context is built."""
+    fixed = {n: "sets the grid (a state bound)" for n in params_in(spec_file.system.states)}
+    fixed.update({n: "sets the time samples (the horizon)" for n in params_in(spec_file.horizon)})
+    return fixed
+
+
+def prelude(spec_file: SpecFile, options: Mapping[str, Any], params: str = "") -> str:
+    """`params` (backends/codegen.params_block) declares PARAMS; the system is then built
+    by make_system(P) for each context, since its functions and bounds read P."""
+    system, horizon = spec_file.system, spec_file.horizon
+    opts = ", ".join(f"{k}={literal(options[k])}" for k in RUNTIME_OPTIONS if k in options)
+    layout = _layout(system, options)
+    body = _system(system)
+    if params:
+        indented = "\n".join(f"    {line}" if line else "" for line in body.splitlines())
+        body = (f"{params}\n\ndef make_system(P):\n    \"\"\"The system for param values P."
+                f"\"\"\"\n{indented}\n    return SYSTEM\n\n\nSYSTEM = make_system(PARAMS)")
+    system_of = "make_system(P)" if params else "SYSTEM"
+    declared = "PARAMS, GUARDS, FIXED" if params else "{}, (), {}"
+    return f'''import jax.numpy as jnp
+import numpy as np
+
+from pyspect_compiler.backends.hj import runtime as rt
+from pyspect_compiler.dynamics.model import HJSystem, on_grid
+
+# system {system.name}
+{body}
+
+
+def CONTEXT(progress=None, params=None):
+    """progress(solve, done, total) is called after each time sample of a big solve;
+    params (name -> value) overrides the file's `param`s."""
     # {layout[1]}
-    return rt.HJContext(SYSTEM, horizon={float(horizon)!r}, {opts},
-                        shard={layout[0]!r}, progress=progress)
+    P = rt.param_values({declared}, params)
+    return rt.HJContext({system_of}, horizon={float(horizon)!r}, {opts},
+                        shard={layout[0]!r}, progress=progress, params=P)
 
 
 def summary(result):

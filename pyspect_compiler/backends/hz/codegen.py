@@ -14,6 +14,7 @@ import numpy as np
 from ...diagnostics import CompileError
 from ...dynamics.linear import linear_system
 from ...frontend.ast import SpecFile
+from ...frontend.params import params_in
 from ..codegen import literal
 
 RUNTIME_OPTIONS = ("tubes", "reduction", "max_generators")
@@ -33,7 +34,16 @@ def steps(spec_file: SpecFile, dt: float) -> int:
     return n
 
 
-def prelude(spec_file: SpecFile, options: Mapping[str, Any]) -> str:
+def fixed_params(spec_file: SpecFile) -> dict[str, str]:
+    """Params of the system: its matrices (a zero-order hold) are computed when compiling."""
+    fixed = {name: "enters the hz system's matrices, computed when compiling"
+             for name in sorted(params_in(spec_file.system))}
+    fixed.update({n: "sets the number of steps (the horizon)"
+                  for n in params_in(spec_file.horizon)})
+    return fixed
+
+
+def prelude(spec_file: SpecFile, options: Mapping[str, Any], params: str = "") -> str:
     system, horizon = spec_file.system, spec_file.horizon
     dt = float(options.get("dt", 1.0)) if system.time == "continuous" else 1.0
     steps(spec_file, dt)
@@ -56,9 +66,13 @@ SYSTEM = LinearSystem(
     u_lo={_array(lin.u_lo)}, u_hi={_array(lin.u_hi)}, dt={lin.dt!r})
 
 
-def CONTEXT(progress=None):
-    """hz steps are milliseconds each: no progress reports."""
-    return rt.HZContext(SYSTEM, horizon={float(horizon)!r}, {opts})
+{params}
+
+def CONTEXT(progress=None, params=None):
+    """hz steps are milliseconds each: no progress reports. params (name -> value)
+    overrides the file's `param`s."""
+    P = rt.param_values({"PARAMS, GUARDS, FIXED" if params else "{}, (), {}"}, params)
+    return rt.HZContext(SYSTEM, horizon={float(horizon)!r}, {opts}, params=P)
 
 
 def summary(result):

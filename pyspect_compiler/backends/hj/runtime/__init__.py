@@ -12,7 +12,8 @@ under jax.distributed every process runs the program and is_lead() says
 which one prints and saves (distributed.py).
 """
 
-from .context import ACCURACIES, DTYPES, HJContext, realize
+from ...params import param_values
+from .context import ACCURACIES, DTYPES, HJContext, kept, realize, restore
 from .distributed import is_lead
 from .integrators import INTEGRATORS
 from .policy import HJController, controller
@@ -22,6 +23,6 @@ from .solver import rci, reach
 
 __all__ = [
     "ACCURACIES", "DTYPES", "INTEGRATORS", "HJContext", "HJController", "HJResult", "box",
-    "complement", "controller", "empty", "halfspace", "intersect", "is_lead", "rci", "reach",
-    "realize", "union", "universe",
+    "complement", "controller", "empty", "halfspace", "intersect", "is_lead", "kept",
+    "param_values", "rci", "reach", "realize", "restore", "union", "universe",
 ]

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import copy
 import time
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 
 import jax
 import jax.numpy as jnp
@@ -42,7 +42,8 @@ class HJContext:
                  accuracy: str = "weno5", integrator: str = "rk3", time_samples: int = 41,
                  cfl: float = 0.75, dtype: str = "float32",
                  progress: Callable[[int, int, int], None] | None = None,
-                 devices: int | str = 1, shard: str | Sequence[str] | None = None) -> None:
+                 devices: int | str = 1, shard: str | Sequence[str] | None = None,
+                 params: Mapping[str, float] | None = None) -> None:
         if accuracy not in ACCURACIES:
             raise ValueError(f"unknown accuracy {accuracy!r}; "
                              f"expected one of {', '.join(ACCURACIES)}")
@@ -77,6 +78,7 @@ class HJContext:
         self._solves = 0
         self._compiled: dict = {}
         self.xla_compile_s = 0.0  # of the last program compiled on this context
+        self.params = dict(params or {})  # a program's `param`s (ctx.params, read as P)
 
     def mesh(self) -> list:
         """Coordinate arrays (traced inside realize) broadcasting to the grid."""
@@ -104,35 +106,68 @@ class HJContext:
             return self.layout.place(jnp.broadcast_to(value, (len(self.times), *self.grid.shape)))
         return self.layout.place(jnp.broadcast_to(value, self.grid.shape))
 
-    def bind(self, axes: Sequence, times) -> HJContext:
-        """A view of this context whose coordinates are the given (traced) arrays."""
+    def bind(self, axes: Sequence, times, lifted: Mapping | None = None) -> HJContext:
+        """A view of this context whose coordinates are the given (traced) arrays, and, for
+        a program with params, whose params and param-dependent numbers are (`lifted`)."""
         view = copy.copy(self)
         view._axes, view._times = tuple(axes), times
+        if lifted is not None:
+            view.params = lifted["params"]
+            view.hamiltonian = self.hamiltonian.with_data(lifted["data"], lifted["alphas"])
+            view.host_substeps = self.substeps
+            view.substeps, view.dt = lifted["steps"], lifted["dt"]
         return view
 
+    def lifted(self) -> dict | None:
+        """What a param can change, as arguments of the XLA program: the params, the
+        Hamiltonian's numbers, the step count and size (None without params: constants)."""
+        if not self.params:
+            return None
+        return {"params": {k: np.asarray(v, self.dtype) for k, v in self.params.items()},
+                "data": self.hamiltonian.data, "alphas": self.hamiltonian.alphas,
+                "steps": np.int32(self.substeps), "dt": np.asarray(self.dt, self.dtype)}
 
-def realize(ctx: HJContext, program_fn: Callable[[HJContext], dict]) -> dict[str, HJResult]:
+
+def realize(ctx: HJContext, program_fn: Callable[..., dict],
+            inputs: Mapping[str, object] | None = None) -> dict[str, HJResult]:
     """Run program_fn(ctx) -> {name: set value} under one jax.jit; results on the host.
 
     The coordinates enter as arguments (not constants) so that XLA does not
     try to fold the whole program at compile time. The compiled function is
     kept on the context: realizing the same program again does not retrace.
+    `inputs` (name -> grid array or tube: values realized before, see
+    pyspect_compiler/workspace.py) are arguments too, passed as program_fn(ctx, inputs).
     """
     axes = tuple(ctx.layout.replicate(a) for a in ctx.grid.axes)
     times = ctx.layout.replicate(ctx.times)
-    compiled = ctx._compiled.get(program_fn)
+    given = {k: ctx.layout.replicate(np.asarray(v)) for k, v in (inputs or {}).items()}
+    lifted = ctx.lifted()
+    if static:
+        view = ctx.bind(axes, times, lifted)
+        values = program_fn(view) if inputs is None else program_fn(view, given)
+        outputs = to_host({name: ctx.layout.even(sample(view, v)) for name, v in values.items()})
+        return {name: restore(ctx, ctx.layout.trim(np.asarray(v))) for name, v in outputs.items()}
+    key = (program_fn, inputs is not None, jax.tree_util.tree_structure(lifted))
+    compiled = ctx._compiled.get(key)
     if compiled is None:
-        def run(axes, times):
-            view = ctx.bind(axes, times)
-            return {name: ctx.layout.even(sample(view, v)) for name, v in program_fn(view).items()}
+        def run(axes, times, given, lifted):
+            view = ctx.bind(axes, times, lifted)
+            values = program_fn(view) if inputs is None else program_fn(view, given)
+            return {name: ctx.layout.even(sample(view, v)) for name, v in values.items()}
 
         start = time.perf_counter()  # tracing + XLA compilation, reported apart from solving
-        compiled = ctx._compiled[program_fn] = jax.jit(run).lower(axes, times).compile()
+        compiled = ctx._compiled[key] = jax.jit(run).lower(axes, times, given, lifted).compile()
         ctx.xla_compile_s = time.perf_counter() - start
-    outputs = to_host(compiled(axes, times))
-    results = {}
-    for name, v in outputs.items():
-        v = ctx.layout.trim(np.asarray(v))
-        tube = v if v.ndim == ctx.grid.ndim + 1 else None
-        results[name] = HJResult(ctx.grid, ctx.times, v[0] if tube is not None else v, tube)
-    return results
+    outputs = to_host(compiled(axes, times, given, lifted))
+    return {name: restore(ctx, ctx.layout.trim(np.asarray(v))) for name, v in outputs.items()}
+
+
+def restore(ctx: HJContext, value: np.ndarray) -> HJResult:
+    """The result of a realized grid array or tube (what `kept` gives back)."""
+    tube = value if value.ndim == ctx.grid.ndim + 1 else None
+    return HJResult(ctx.grid, ctx.times, value[0] if tube is not None else value, tube)
+
+
+def kept(result: HJResult) -> np.ndarray:
+    """What a workspace keeps of a result, and passes back as an input: the array as realized."""
+    return result.values if result.tube is None else result.tube

@@ -34,6 +34,16 @@ class Hamiltonian:
     evaluate: Callable[[Sequence], object]
     alphas: tuple[np.ndarray | float, ...]
     cfl_rate: float
+    # the numbers `evaluate` reads (a pytree) and evaluator(data, p) == evaluate(p): a program
+    # with `param`s passes data and alphas as arguments, so new values need no recompilation
+    data: object = None
+    evaluator: Callable[[object, Sequence], object] | None = None
+
+    def with_data(self, data: object, alphas: Sequence) -> Hamiltonian:
+        """The same Hamiltonian reading other (e.g. traced) numbers of the same structure."""
+        evaluator = self.evaluator
+        return Hamiltonian(lambda p: evaluator(data, p), tuple(alphas), self.cfl_rate, data,
+                           evaluator)
 
 
 def build_hamiltonian(system: HJSystem, grid: Grid, dtype: str) -> Hamiltonian:
@@ -52,8 +62,8 @@ def _affine(system: HJSystem, grid: Grid, dtype: str) -> Hamiltonian:
     inputs = _input_terms(u_gain, u_mid, u_signed) + _input_terms(d_gain, d_mid, d_rad)
     u_rad = -u_signed  # the Lax-Friedrichs bounds below need magnitudes
 
-    def evaluate(p: Sequence):
-        return affine_value(p, drift, inputs)
+    def evaluator(data, p: Sequence):
+        return affine_value(p, *data)
 
     alphas = []
     for i in range(n):
@@ -65,7 +75,7 @@ def _affine(system: HJSystem, grid: Grid, dtype: str) -> Hamiltonian:
                       *[_scale(np.abs(g), r) for g, r in zip(d_gain[i], d_rad, strict=True)
                         if g is not None])
         alphas.append(_add(np.abs(at_centre) if at_centre is not None else None, spread))
-    return _finish(evaluate, alphas, grid, dtype)
+    return _finish(evaluator, (drift, inputs), alphas, grid, dtype)
 
 
 def signed_boxes(system: HJSystem) -> tuple[tuple[np.ndarray, np.ndarray], ...]:
@@ -102,9 +112,9 @@ def affine_value(p: Sequence, drift: Sequence[Coefficient], inputs: Sequence) ->
             total = total + p_i * f_i
     for column, mid, rad in inputs:
         slope = dot(p, column)
-        if mid != 0.0:
+        if not _is_zero(mid):
             total = total + mid * slope
-        if rad != 0.0:
+        if not _is_zero(rad):
             total = total + rad * jnp.abs(slope)
     return total
 
@@ -127,7 +137,7 @@ def _vertices(system: HJSystem, grid: Grid, dtype: str) -> Hamiltonian:
     flows = [[[_compact(c, grid, dtype) for c in system.flow(zs, list(u), list(d))]
               for d in d_vertices] for u in u_vertices]
 
-    def evaluate(p: Sequence):
+    def evaluator(flows, p: Sequence):
         best = None
         for per_u in vertex_scores(p, flows):
             worst = None
@@ -145,16 +155,17 @@ def _vertices(system: HJSystem, grid: Grid, dtype: str) -> Hamiltonian:
                     mag = np.abs(f[i])
                     bound = mag if bound is None else np.maximum(bound, mag)
         alphas.append(bound)
-    return _finish(evaluate, alphas, grid, dtype)
+    return _finish(evaluator, flows, alphas, grid, dtype)
 
 
-def _finish(evaluate, alphas, grid: Grid, dtype: str) -> Hamiltonian:
+def _finish(evaluator, data, alphas, grid: Grid, dtype: str) -> Hamiltonian:
     alphas = [_compact(a, grid, dtype) for a in alphas]
     alphas = [0.0 if a is None else a for a in alphas]
     rate = np.zeros(grid.shape)
     for a, h in zip(alphas, grid.spacing, strict=True):
         rate = rate + np.asarray(a, dtype=np.float64) / h
-    return Hamiltonian(evaluate, tuple(alphas), float(np.max(rate)))
+    return Hamiltonian(lambda p: evaluator(data, p), tuple(alphas), float(np.max(rate)), data,
+                       evaluator)
 
 
 def _matrix(fn, zs, n: int, width: int, grid: Grid, dtype: str) -> list[list[Coefficient]]:
@@ -184,6 +195,11 @@ def dot(p: Sequence, column: Sequence[Coefficient]):
         if c is not None:
             total = total + (p_i if _is_one(c) else p_i * c)
     return total
+
+
+def _is_zero(c: object) -> bool:
+    """An exact zero known before tracing (a traced number never counts as one)."""
+    return isinstance(c, float | int) and c == 0.0
 
 
 def _is_one(c: Coefficient) -> bool:

@@ -37,16 +37,25 @@ def box(ctx, bounds: Mapping[str, tuple[float, float]]):
 def halfspace(ctx, coeffs: Mapping[str, float], bound: float):
     """{z : sum_v coeffs[v] z_v <= bound}; a key "t" makes it a function of time."""
     zs = ctx.mesh()
-    spatial = {v: float(c) for v, c in coeffs.items() if v != "t" and c != 0.0}
-    rate = float(coeffs.get("t", 0.0))
-    norm = float(np.sqrt(sum(c * c for c in spatial.values()))) or abs(rate) or 1.0
+    # a coefficient may be traced (a `param`); only exact zeros known now are dropped
+    spatial = {v: c for v, c in coeffs.items() if v != "t" and not _is_zero(c)}
+    rate = coeffs.get("t", 0.0)
+    squares = sum(c * c for c in spatial.values())
+    if not spatial:
+        norm = 1.0 if _is_zero(rate) else abs(rate)
+    else:
+        norm = float(np.sqrt(squares)) if isinstance(squares, float | int) else jnp.sqrt(squares)
     # divided by |coeffs| so that the value is the signed distance to the plane
     value = -bound / norm
     for name, c in spatial.items():
         value = value + (c / norm) * zs[ctx.state_index(name)]
-    if rate != 0.0:
+    if not _is_zero(rate):
         return TimeFn(lambda t: ctx.cast(value + (rate / norm) * t))
     return ctx.cast(value)
+
+
+def _is_zero(c) -> bool:
+    return isinstance(c, float | int) and c == 0.0
 
 
 def universe(ctx):

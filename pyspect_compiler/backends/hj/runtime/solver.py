@@ -148,7 +148,8 @@ def _progress_reporter(ctx):
         return None
     total = len(ctx.times) - 1
     stages = int(ctx.integrator[-1])
-    if ctx.grid.size * ctx.substeps * total * stages < PROGRESS_MIN_UPDATES:
+    substeps = getattr(ctx, "host_substeps", ctx.substeps)  # traced when params are lifted
+    if ctx.grid.size * substeps * total * stages < PROGRESS_MIN_UPDATES:
         return None
     solve = ctx.count_solve()
     # intervals run from the last (i = total - 1) to the first (i = 0)

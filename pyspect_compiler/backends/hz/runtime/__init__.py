@@ -6,16 +6,18 @@
     result = rt.realize(ctx, lambda ctx: {"safe": rt.always_d(ctx, p)})
 """
 
+from ...params import param_values
 from .context import HZContext, Tube
 from .policy import HZController, controller
-from .result import HZResult, realize
+from .result import HZResult, kept, realize, restore
 from .sets import box, complement, empty, halfspace, intersect, union, universe
 from .temporal import always_d, always_until_d, pre, until_d
 from .zonotope import HybridZonotope
 
 __all__ = ["HZContext", "HZController", "HZResult", "HybridZonotope", "Tube", "always_d",
            "always_until_d", "box", "complement", "controller", "empty", "halfspace", "intersect",
-           "is_lead", "pre", "realize", "union", "universe", "until_d"]
+           "is_lead", "kept", "param_values", "pre", "realize", "restore", "union", "universe",
+           "until_d"]
 
 
 def is_lead() -> bool:

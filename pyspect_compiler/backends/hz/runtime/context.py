@@ -60,7 +60,7 @@ class HZContext:
 
     def __init__(self, system: LinearSystem, horizon: float, tubes: bool = True,
                  reduction: str = "exact", max_generators: int | None = None,
-                 erosion: float = 0.0) -> None:
+                 erosion: float = 0.0, params: dict[str, float] | None = None) -> None:
         """`erosion` > 0 shrinks every predicate (and the state box) by that fraction of
         the state box's widths: a policy's margin (policy.py), never a reported set."""
         if reduction not in REDUCTIONS:
@@ -68,6 +68,7 @@ class HZContext:
         if reduction == "under" and max_generators is None:
             raise ValueError("reduction='under' needs max_generators")
         self.system = system
+        self.params = dict(params or {})  # a program's `param`s (ctx.params, read as P)
         self.horizon = float(horizon)
         self.steps = int(round(horizon / system.dt))
         self.tubes = bool(tubes)

@@ -119,9 +119,20 @@ def _state_vector(ctx: HZContext, state) -> np.ndarray:
     return np.asarray(state, dtype=float).reshape(ctx.n)
 
 
-def realize(ctx: HZContext, program_fn: Callable[[HZContext], Mapping[str, Value]]
-            ) -> dict[str, HZResult]:
-    """Run a generated program and wrap each named value."""
+def realize(ctx: HZContext, program_fn: Callable[..., Mapping[str, Value]],
+            inputs: Mapping[str, Value] | None = None) -> dict[str, HZResult]:
+    """Run a generated program and wrap each named value; `inputs` (values realized
+    before, pyspect_compiler/workspace.py) are passed as program_fn(ctx, inputs)."""
     ctx.program_fn = program_fn
-    values = program_fn(ctx)
+    values = program_fn(ctx) if inputs is None else program_fn(ctx, inputs)
     return {name: HZResult(ctx, value) for name, value in values.items()}
+
+
+def restore(ctx: HZContext, value: Value) -> HZResult:
+    """The result of a value as built (what `kept` gives back)."""
+    return HZResult(ctx, value)
+
+
+def kept(result: HZResult) -> Value:
+    """What a workspace keeps of a result, and passes back as an input: the value as built."""
+    return result.value
