@@ -15,7 +15,7 @@ import sys
 from .diagnostics import CompileError
 
 # Order is the order of `pyspect --help`.
-COMMANDS = ("check", "ast", "ir", "emit", "run", "compare", "simulate", "controls")
+COMMANDS = ("check", "ast", "ir", "emit", "run", "compare", "simulate", "controls", "watch")
 
 
 def build_parser() -> argparse.ArgumentParser:

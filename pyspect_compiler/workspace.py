@@ -30,6 +30,7 @@ from .backends.xla_count import xla_compilations
 from .cache import DiskCache
 from .compiler import Compiled, compile_spec
 from .frontend import parse
+from .frontend.overrides import apply_overrides, split_params
 
 
 @dataclass(frozen=True)
@@ -44,14 +45,17 @@ class Stats:
 
 class Workspace:
     def __init__(self, path_or_text: str | os.PathLike, backend: str = "hj", *,
-                 options: Mapping[str, Any] | None = None,
+                 options: Mapping[str, Any] | None = None, overrides: Sequence[str] = (),
                  cache_dir: str | os.PathLike | None = None, allow_over: bool = False) -> None:
+        """`options` override the backend block ({"grid": [91, 91]}); `overrides` are the
+        CLI's --set strings (backend options and `param.NAME=V`)."""
         self.backend = backend
         self.options = dict(options or {})
+        self._overrides, given, _ = split_params(list(overrides))
         self.allow_over = allow_over
         self.disk = DiskCache(cache_dir) if cache_dir is not None else None
         self.values: dict[str, Any] = {}  # content hash -> the value as the runtime keeps it
-        self.params: dict[str, float] = {}
+        self.params: dict[str, float] = dict(given)
         self._programs: dict[str, tuple[Any, Any]] = {}  # module text -> (module, context)
         self._specs: tuple[str, ...] | None = None
         self._plans: list[tuple[frozenset[str], tuple[str, ...]]] = []  # shapes run before
@@ -64,6 +68,7 @@ class Workspace:
         self._declared = declared.params
         self.params = {k: v for k, v in self.params.items() if k in self._declared}
         spec_file = parse(self._source, params=self.params) if self.params else declared
+        spec_file = apply_overrides(spec_file, self._overrides)
         return compile_spec(spec_file, self.backend, options=self.options,
                             allow_over=self.allow_over)
 

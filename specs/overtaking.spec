@@ -11,6 +11,8 @@
 logic ltl_ct;                        // continuous time; the dynamics are nonlinear (HJ only)
 
 const L = 2.7;                       // wheelbase (m)
+param v_slow = 16;                   // the slow car's speed (m/s): change it online,
+param gap = 40;                      // and its length ahead of x = v_slow*t (m)
 
 system bicycle {
   state x in [-50, 350];             // position along the road (m)
@@ -25,8 +27,8 @@ system bicycle {
   v' = a;
 }
 
-prop d    = 0 <= x - 16*t <= 40 & y < 0;                  // the slow car ahead
-prop goal = x - 16*t > 40 & y < 0;                        // ahead of it, back in the right lane
+prop d    = 0 <= x - v_slow*t <= gap & y < 0;            // the slow car ahead
+prop goal = x - v_slow*t > gap & y < 0;                   // ahead of it, back in the right lane
 
 // Lane keeping: near the road edges the car must be nearly aligned with the
 // road; in the middle band it may be turning to switch lanes.

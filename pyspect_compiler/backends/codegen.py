@@ -93,9 +93,10 @@ def emit_program_fn(program: Program, specs: Sequence[str],
 
 MAIN = '''
 
-def realize(progress=None):
-    """Build the context and realize every spec: spec name -> result."""
-    return rt.realize(CONTEXT(progress), program)
+def realize(progress=None, params=None):
+    """Build the context and realize every spec: spec name -> result; params (name ->
+    value) changes the file's `param`s."""
+    return rt.realize(CONTEXT(progress, params), program)
 
 
 def print_progress(solve, done, total):
@@ -113,8 +114,20 @@ def main(argv=None):
 
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--out", help="save the result (.npz); several specs: OUT_<spec>.npz")
+    parser.add_argument("--param", action="append", default=[], metavar="NAME=VALUE",
+                        help="change a `param` of the spec file (repeatable)")
     args = parser.parse_args(argv)
-    results = realize(print_progress)
+    params = {}
+    for text in args.param:
+        name, _, value = text.partition("=")
+        try:
+            params[name.strip()] = float(value)
+        except ValueError:
+            parser.error(f"--param {text}: write NAME=NUMBER")
+    try:
+        results = realize(print_progress, params)
+    except ValueError as err:  # a param this program cannot take (see PARAMS, GUARDS)
+        parser.error(str(err))
     if not rt.is_lead():  # several processes (jax.distributed): process 0 prints and saves
         return
     for name, result in results.items():

@@ -12,9 +12,8 @@ import json
 from typing import Any
 
 from ..compiler import Compiled, compile_spec
-from ..frontend import parse_file
 from ..frontend.ast import SpecFile, VarDecl
-from ..frontend.overrides import apply_overrides, backend_options
+from ..frontend.overrides import backend_options, load_spec
 from ..frontend.printer import format_formula, format_value
 from ..ir.approx import Approx
 from ..ir.checker import Verdict
@@ -36,7 +35,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    spec_file = apply_overrides(parse_file(args.file), args.overrides)
+    spec_file = load_spec(args.file, args.overrides)
     if args.backend:
         return backend_check(spec_file, args)
     summary = summarize(spec_file)

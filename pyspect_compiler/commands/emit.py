@@ -9,8 +9,7 @@ import sys
 from ..backends.execute import emit
 from ..compiler import compile_spec
 from ..diagnostics import CompileError
-from ..frontend import parse_file
-from ..frontend.overrides import apply_overrides
+from ..frontend.overrides import load_spec
 from ..options import BACKENDS
 from .common import add_spec_args
 
@@ -45,7 +44,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    spec_file = apply_overrides(parse_file(args.file), args.overrides)
+    spec_file = load_spec(args.file, args.overrides)
     compiled = compile_spec(spec_file, args.backend, allow_over=args.allow_over)
     source = emit(compiled, args.spec)
     if args.policy:

@@ -11,8 +11,7 @@ import json
 
 from ..backends.base import BACKEND_NAMES
 from ..compiler import STAGES, compile_spec
-from ..frontend import parse
-from ..frontend.overrides import apply_overrides
+from ..frontend.overrides import load_spec
 from ..ir.export import program_dot, program_json
 from ..passes import REGISTRY
 
@@ -41,7 +40,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    spec_file = apply_overrides(parse(args.file), args.overrides)
+    spec_file = load_spec(args.file, args.overrides)
     compiled = compile_spec(spec_file, args.backend, spec=args.spec, passes=args.passes,
                             allow_over=args.allow_over)
     program = compiled.stages[args.stage]

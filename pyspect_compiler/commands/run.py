@@ -19,15 +19,14 @@ import sys
 import time
 from typing import Any
 
-from ..backends.execute import no_such_spec, run_compiled
+from ..backends.execute import Realized, no_such_spec, run_compiled
 from ..backends.hj.cache import enable_compilation_cache
 from ..backends.resources import format_bytes
 from ..backends.result import Report, SetResult
 from ..compiler import Compiled, compile_spec
 from ..diagnostics import CompileError, Span
-from ..frontend import parse_file
 from ..frontend.ast import PropRef, SpecDecl, SpecFile
-from ..frontend.overrides import apply_overrides, backend_options
+from ..frontend.overrides import backend_options, load_spec
 from ..options import BACKENDS, SCHEMA
 from .common import add_spec_args
 
@@ -56,6 +55,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                         help="save the set (.npz); several specs: NPZ_<spec>.npz")
     parser.add_argument("--fraction", action="store_true",
                         help="hz: also compute the fraction of a grid inside (one LP a point)")
+    parser.add_argument("--cache", metavar="DIR",
+                        help="keep realized values in DIR, keyed by content hash: a later run "
+                             "reuses every value whose hash is unchanged")
     parser.add_argument("--show", metavar="PROP,..",
                         help="with --plot: also draw these props (e.g. an obstacle) in red")
     parser.set_defaults(func=run)
@@ -89,7 +91,7 @@ def parse_state(text: str, names: tuple[str, ...], flag: str = "--at") -> dict[s
 def compile_for(args: argparse.Namespace, backend: str) -> tuple[Compiled, float]:
     enable_compilation_cache()  # JAX's disk cache, for whichever backend loads JAX
     start = time.perf_counter()
-    spec_file = with_shown_props(apply_overrides(parse_file(args.file), args.overrides),
+    spec_file = with_shown_props(load_spec(args.file, args.overrides),
                                  getattr(args, "show", None))
     compiled = compile_spec(spec_file, backend, allow_over=args.allow_over)
     return compiled, time.perf_counter() - start
@@ -212,8 +214,11 @@ def run(args: argparse.Namespace) -> int:
     names = requested(compiled, args)
     accepted = [n for n in names if compiled.verdicts[n].accepted]
     shown = [b.name for b in compiled.ir.blocks if b.name.startswith(SHOW)]
-    realized = (run_compiled(compiled, accepted + shown, progress_printer())
-                if accepted else None)
+    if args.cache and accepted:
+        realized = run_cached(args, accepted)
+    else:
+        realized = (run_compiled(compiled, accepted + shown, progress_printer())
+                    if accepted else None)
     status = 0 if len(accepted) == len(names) else 2
     if realized is not None and not realized.lead:
         return status  # a jax.distributed run: process 0 alone prints, saves and plots
@@ -233,6 +238,22 @@ def run(args: argparse.Namespace) -> int:
         extras = {n[len(SHOW):]: r for n, r in realized.results.items() if n.startswith(SHOW)}
         write_plots(compiled, results, args, extras)
     return status
+
+
+def run_cached(args: argparse.Namespace, specs: list[str]) -> Realized:
+    """Realize through a Workspace on the cache folder (props shown by --show are not
+    realized there); says on stderr what it reused."""
+    from ..workspace import Workspace
+
+    workspace = Workspace(args.file, args.backend, overrides=args.overrides,
+                          cache_dir=args.cache, allow_over=args.allow_over)
+    results = workspace.run(specs)
+    stats = workspace.stats
+    print(f"cache {args.cache}: {len(stats.recomputed)} values recomputed, "
+          f"{len(stats.from_disk)} read from the cache"
+          + (f", {len(stats.rejected)} corrupted files recomputed" if stats.rejected else ""),
+          file=sys.stderr)
+    return Realized(results, 0.0, stats.seconds, "")
 
 
 def write_plots(compiled: Compiled, results: dict, args: argparse.Namespace,

@@ -6,7 +6,7 @@ from __future__ import annotations
 
 from dataclasses import replace
 
-from ..diagnostics import CompileError
+from ..diagnostics import CompileError, Span
 from ..options import (
     BACKENDS,
     DEFAULT_GRID_POINTS,
@@ -74,3 +74,45 @@ def parse_override_value(text: str, start: int) -> OptionValue:
         return to_ast(parse_tree(padded, "<--set>", start="override_value"), "<--set>", text)
     except CompileError as err:
         raise CompileError(err.message, replace(err.span, source=text), err.hint) from None
+
+
+PARAM_PREFIX = "param."
+
+
+def split_params(overrides: list[str]
+                 ) -> tuple[list[str], dict[str, float], dict[str, Span]]:
+    """`--set param.NAME=VALUE` entries apart from the backend options: (options, params,
+    the span of each param's flag)."""
+    options, params = [], {}
+    spans = {}
+    for text in overrides:
+        if not text.strip().startswith(PARAM_PREFIX):
+            options.append(text)
+            continue
+        name, _, value = text.strip()[len(PARAM_PREFIX):].partition("=")
+        span = Span("<--set>", 1, 1, 1, len(text) + 1, text)
+        try:
+            number = float(value)
+        except ValueError:
+            raise CompileError(f"--set {text}: a param's value must be a number", span,
+                               hint="write e.g. --set param.a_max=0.8") from None
+        if not name.isidentifier():
+            raise CompileError(f"malformed param override '{text}'", span,
+                               hint="write --set param.NAME=NUMBER")
+        params[name] = number
+        spans[name] = span
+    return options, params, spans
+
+
+def load_spec(path: str, overrides: list[str]) -> SpecFile:
+    """The spec file at `path` with the CLI's --set applied: backend options and params."""
+    from . import parse_file
+    from .params import check_overrides
+
+    options, params, spans = split_params(overrides)
+    spec_file = parse_file(path)
+    if params:
+        for name in params:
+            check_overrides(spec_file.params, {name: 0.0}, spans[name])
+        spec_file = parse_file(path, params=params)
+    return apply_overrides(spec_file, options)

@@ -74,6 +74,6 @@ def test_hz_rejects_the_nonlinear_bicycle(capsys):
     assert main(["check", SPEC, "--backend", "hz"]) == 2
     lines = capsys.readouterr().out.splitlines()
     assert lines[0] == "task: rejected on hz (logic ltl_ct): set<invalid, temporal, varying>"
-    assert lines[1].endswith("overtaking.spec:22:12: error: the state 'theta' enters "
+    assert lines[1].endswith("overtaking.spec:24:12: error: the state 'theta' enters "
                              "non-linearly through cos(theta)")
     assert lines[-1] == "hint: the hz backend needs linear dynamics; use backend hj"
