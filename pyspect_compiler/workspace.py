@@ -78,13 +78,14 @@ class Workspace:
         names = accepted_specs(self.compiled, specs)
         self._specs = tuple(specs) if specs else None
         hashes = self.compiled.hashes
-        todo = self._reuse(plan(self.compiled.ir, names, hashes, self._known), names, hashes)
-        from_disk = [str(v) for v in todo.given if hashes[v] not in self.values]
         rejected_before = len(self.disk.rejected) if self.disk else 0
-        given = {v.name: self._value(hashes[v]) for v in todo.given}
-        missing = [v for v in todo.given if given[v.name] is None]
-        if missing:  # a cache file turned out corrupted: plan again without it
-            return self.run(specs)
+        while True:  # a cache file that turns out corrupted is removed: plan again without it
+            todo = self._reuse(plan(self.compiled.ir, names, hashes, self._known), names,
+                               hashes)
+            from_disk = [str(v) for v in todo.given if hashes[v] not in self.values]
+            given = {v.name: self._value(hashes[v]) for v in todo.given}
+            if all(value is not None for value in given.values()):
+                break
         results, ctx = self._realize(todo, given)
         for v in todo.returned:
             self._keep(hashes[v], results[v.name])

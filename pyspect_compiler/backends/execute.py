@@ -44,8 +44,9 @@ def prelude_and_calls(compiled: Any, declared: Mapping[str, float] | None = None
                       ) -> tuple[str, dict[str, str]]:
     """The backend's prelude of a generated module, and its op -> runtime function table.
 
-    `declared` replaces the params' values written into the module (PARAMS): a workspace
-    writes the file's own values, so that a `set` gives the same text and program."""
+    `declared` replaces the values written into the module (PARAMS) of the params the
+    backend reads when the program runs: a workspace writes the file's own values, so that a
+    `set` gives the same text and program. A fixed param keeps its compiled value."""
     spec_file = compiled.spec_file
     if spec_file.system is None:
         raise CompileError("a program needs a system block", spec_file.span,
@@ -54,8 +55,10 @@ def prelude_and_calls(compiled: Any, declared: Mapping[str, float] | None = None
         raise CompileError("a program needs a horizon", spec_file.span,
                            hint="add `horizon T;` (seconds, or steps for a discrete system)")
     backend = importlib.import_module(f".{compiled.backend}.codegen", __package__)
-    values = spec_file.params if declared is None else declared
-    block = params_block(values, compiled.guards, backend.fixed_params(spec_file))
+    fixed = backend.fixed_params(spec_file)
+    values = {k: v if declared is None or k in fixed else declared.get(k, v)
+              for k, v in spec_file.params.items()}
+    block = params_block(values, compiled.guards, fixed)
     prelude = backend.prelude(spec_file, compiled.options, block)
     return prelude, get_backend(compiled.backend).registry.calls()
 
