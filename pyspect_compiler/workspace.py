@@ -31,6 +31,7 @@ from .cache import DiskCache
 from .compiler import Compiled, compile_spec
 from .frontend import parse
 from .frontend.overrides import apply_overrides, split_params
+from .ir.ops import OPS
 
 
 @dataclass(frozen=True)
@@ -174,4 +175,5 @@ class Workspace:
         if not todo.compute:
             return {}, ctx
         xla_compilations()  # the runtime is imported now: JAX's compile events are heard
-        return module.rt.realize(ctx, module.program, given), ctx
+        static = not any(OPS[i.op].dynamic for i in todo.compute)
+        return module.rt.realize(ctx, module.program, given, static=static), ctx

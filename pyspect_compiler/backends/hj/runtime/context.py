@@ -129,7 +129,8 @@ class HJContext:
 
 
 def realize(ctx: HJContext, program_fn: Callable[..., dict],
-            inputs: Mapping[str, object] | None = None) -> dict[str, HJResult]:
+            inputs: Mapping[str, object] | None = None, static: bool = False
+            ) -> dict[str, HJResult]:
     """Run program_fn(ctx) -> {name: set value} under one jax.jit; results on the host.
 
     The coordinates enter as arguments (not constants) so that XLA does not
@@ -137,6 +138,8 @@ def realize(ctx: HJContext, program_fn: Callable[..., dict],
     kept on the context: realizing the same program again does not retrace.
     `inputs` (name -> grid array or tube: values realized before, see
     pyspect_compiler/workspace.py) are arguments too, passed as program_fn(ctx, inputs).
+    `static`: the program solves nothing (only set algebra on given or new static sets), so
+    it runs op by op, without compiling a program for it.
     """
     axes = tuple(ctx.layout.replicate(a) for a in ctx.grid.axes)
     times = ctx.layout.replicate(ctx.times)

@@ -120,9 +120,11 @@ def _state_vector(ctx: HZContext, state) -> np.ndarray:
 
 
 def realize(ctx: HZContext, program_fn: Callable[..., Mapping[str, Value]],
-            inputs: Mapping[str, Value] | None = None) -> dict[str, HZResult]:
+            inputs: Mapping[str, Value] | None = None, static: bool = False
+            ) -> dict[str, HZResult]:
     """Run a generated program and wrap each named value; `inputs` (values realized
-    before, pyspect_compiler/workspace.py) are passed as program_fn(ctx, inputs)."""
+    before, pyspect_compiler/workspace.py) are passed as program_fn(ctx, inputs). `static`
+    (the program solves nothing) changes nothing here: nothing is compiled anyway."""
     ctx.program_fn = program_fn
     values = program_fn(ctx) if inputs is None else program_fn(ctx, inputs)
     return {name: HZResult(ctx, value) for name, value in values.items()}
