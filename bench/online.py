@@ -96,10 +96,15 @@ def measure(case: dict) -> list[tuple[str, float, int, int]]:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="small grids")
+    parser.add_argument("--case", choices=("double_integrator", "overtaking"),
+                        help="only this case")
     args = parser.parse_args()
     start_counting()
     cases = ([double_integrator("31,31"), overtaking("51,11,13,21")] if args.quick
              else [double_integrator("91,91"), overtaking("201,11,13,31")])
+    if args.case:
+        cases = [c for c, name in zip(cases, ("double_integrator", "overtaking"), strict=True)
+                 if name == args.case]
     for case in cases:
         warm = warm_solve(case["text"])
         print(f"\n{case['name']}: warm solve {warm:.3f} s")

@@ -31,6 +31,7 @@ from .cache import DiskCache
 from .compiler import Compiled, compile_spec
 from .frontend import parse
 from .frontend.overrides import apply_overrides, split_params
+from .frontend.params import check_overrides
 from .ir.ops import OPS
 
 
@@ -67,6 +68,7 @@ class Workspace:
     def _compile(self) -> Compiled:
         declared = parse(self._source)
         self._declared = declared.params
+        # an edit that removes a param's declaration drops its value; set() checks names
         self.params = {k: v for k, v in self.params.items() if k in self._declared}
         spec_file = parse(self._source, params=self.params) if self.params else declared
         spec_file = apply_overrides(spec_file, self._overrides)
@@ -91,7 +93,7 @@ class Workspace:
         for v in todo.returned:
             self._keep(hashes[v], results[v.name])
         roots = {n: self.compiled.ir.block(n).root for n in names}
-        rt = self._runtime(ctx)
+        rt = self._runtime()
         out = {n: results[r.name] if r.name in results else rt.restore(ctx, given[r.name])
                for n, r in roots.items()}
         rejected = tuple(self.disk.rejected[rejected_before:]) if self.disk else ()
@@ -109,6 +111,7 @@ class Workspace:
     def set(self, **params: float) -> dict[str, Any]:
         """Change `param`s and run again: values that do not depend on them are reused,
         and on hj the values that do are re-solved by the already-compiled program."""
+        check_overrides(self._declared, params, self.compiled.spec_file.span)
         self.params.update({k: float(v) for k, v in params.items()})
         self.compiled = self._compile()
         return self.run(self._specs)
@@ -146,12 +149,12 @@ class Workspace:
         return self.values.get(key)
 
     def _keep(self, key: str, result: Any) -> None:
-        value = self._runtime(None).kept(result)
+        value = self._runtime().kept(result)
         self.values[key] = value
         if self.disk is not None:
             self.disk.put(key, value)
 
-    def _runtime(self, ctx: Any) -> Any:
+    def _runtime(self) -> Any:
         import importlib
 
         return importlib.import_module(f".backends.{self.backend}.runtime", __package__)

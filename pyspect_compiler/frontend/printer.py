@@ -150,7 +150,8 @@ def format_system(system: A.System) -> list[str]:
 def format_spec_file(spec_file: A.SpecFile) -> str:
     """The whole file as spec text, one declaration per line."""
     lines = [f"logic {spec_file.logic};"] if spec_file.logic else []
-    lines += [f"const {c.name} = {format_expr(c.expr)};" for c in spec_file.consts]
+    lines += [f"{'param' if c.param else 'const'} {c.name} = {format_expr(c.expr)};"
+              for c in spec_file.consts]
     if spec_file.system is not None:
         lines += format_system(spec_file.system)
     lines += [f"prop {p.name} = {format_formula(p.body)};" for p in spec_file.props]

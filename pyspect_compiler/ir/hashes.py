@@ -62,8 +62,11 @@ def hash_context(backend: str, options: Mapping[str, Any], static_keys: tuple[st
                  system: Any, horizon: Any) -> HashContext:
     """The context of a compiled program: `static_keys` name the options that change static
     sets (the option schema's `static` fact); `system` enters through its repr, which leaves
-    out spans, so moving or commenting the system block changes nothing."""
-    static = digest([backend, {k: options.get(k) for k in static_keys}, repr(horizon)
-                     if static_keys else None])
+    out spans, so moving or commenting the system block changes nothing. Static sets also
+    depend on the state box (a box spans it in the states it does not name) and, where the
+    backend samples sets in time (a static key), on the horizon."""
+    states = repr(getattr(system, "states", None))
+    static = digest([backend, {k: options.get(k) for k in static_keys}, states,
+                     repr(horizon) if static_keys else None])
     dynamic = digest([static, dict(options), repr(system), repr(horizon)])
     return HashContext(static, dynamic)

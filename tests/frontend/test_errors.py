@@ -11,7 +11,7 @@ import pytest
 import pyspect_compiler
 from pyspect_compiler import CompileError, parse
 from pyspect_compiler.frontend import parse_file
-from pyspect_compiler.frontend.overrides import apply_overrides
+from pyspect_compiler.frontend.overrides import apply_overrides, split_params
 
 SYS = ("system s { state x in [0, 1]; state y in [0, 1]; input u in [0, 1];"
        " disturbance d in [0, 1]; x' = u; y' = x; }\n")
@@ -22,13 +22,14 @@ CASES = [
     ("spec s = G (p &);", 1, 16, "unexpected ')'; expected a formula"),
     ("prop p = true;\nspec s = G p", 2, 13, "unexpected end of file; expected ';'"),
     ("spec s = G p;;", 1, 14, "unexpected ';'; expected a declaration "
-                              "(logic, const, system, prop, spec, horizon, backend)"),
+                              "(logic, const, param, system, prop, spec, horizon, backend)"),
     ("spec s = G;", 1, 11, "unexpected ';'; expected a formula"),
+    ("param a = 1; param b = 2 * a;", 1, 24, "param 'b' is defined by another param"),
     ("prop p = 3 $ 4;", 1, 12, "unexpected character '$'"),
     ("prop p = true; /* open", 1, 16, "unterminated comment"),
     ('backend hj { accuracy = "weno5; }', 1, 25, "unterminated string"),
     ("consts a = 1;", 1, 1, "unexpected name 'consts'; expected a declaration "
-                            "(logic, const, system, prop, spec, horizon, backend)"),
+                            "(logic, const, param, system, prop, spec, horizon, backend)"),
     ("prop p = true;\nspec s = p Until p;", 2, 12, "unexpected name 'Until'; "
                                                    "expected an operator or ';'"),
     ("spec s = 1 + 2;", 1, 10, "expected a formula, found an arithmetic expression"),
@@ -152,7 +153,9 @@ def outside_parse_messages(tmp_path: Path) -> list[str]:
     attempts = [lambda: parse_file(str(latin1)), lambda: parse_file(str(tmp_path / "none")),
                 lambda: apply_overrides(spec_file, ["hj.grid="]),
                 lambda: apply_overrides(spec_file, ["grid"]),
-                lambda: spec_file.spec("nope")]
+                lambda: spec_file.spec("nope"),
+                lambda: split_params(["param.a=fast"]), lambda: split_params(["param.1a=2"]),
+                lambda: parse(SYS, params={"a_max": 2.0})]
     return [pytest.raises(CompileError, attempt).value.message for attempt in attempts]
 
 

@@ -72,3 +72,13 @@ def test_ir_hashes_flag_prints_each_instruction_hash(tmp_path):
     for value, digest in compiled.hashes.items():
         line = next(ln for ln in out.splitlines() if ln.strip().startswith(f"%{value.name} "))
         assert line.endswith(f"// {digest}")
+
+
+def test_the_state_box_enters_static_hashes():
+    text = TWO_SPECS.format(q_lo="-1", accuracy="weno5")
+    wider = text.replace("state x in [-10, 10]", "state x in [-12, 10]")
+    assert set(hashes_of(text)).isdisjoint(hashes_of(wider))
+
+
+def hashes_of(text: str) -> list[str]:
+    return list(compile_spec(text, "hz").hashes.values())

@@ -70,3 +70,11 @@ def test_hz_refuses_a_param_folded_into_its_matrices(tmp_path, text):
                          capture_output=True, text=True)
     assert out.returncode == 2
     assert "param a_max enters the hz system's matrices" in out.stderr
+
+
+def test_workspace_set_rejects_an_unknown_param(text):
+    from pyspect_compiler import Workspace
+
+    ws = Workspace(text, backend="hz")
+    with pytest.raises(CompileError, match="no param named 'b_max'"):
+        ws.set(b_max=1.0)
