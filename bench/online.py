@@ -98,10 +98,12 @@ def main() -> None:
     parser.add_argument("--quick", action="store_true", help="small grids")
     parser.add_argument("--case", choices=("double_integrator", "overtaking"),
                         help="only this case")
+    parser.add_argument("--overtaking-grid", default="201,11,13,31", metavar="N,N,N,N",
+                        help="the overtaking grid (default the paper's)")
     args = parser.parse_args()
     start_counting()
     cases = ([double_integrator("31,31"), overtaking("51,11,13,21")] if args.quick
-             else [double_integrator("91,91"), overtaking("201,11,13,31")])
+             else [double_integrator("91,91"), overtaking(args.overtaking_grid)])
     if args.case:
         cases = [c for c, name in zip(cases, ("double_integrator", "overtaking"), strict=True)
                  if name == args.case]
