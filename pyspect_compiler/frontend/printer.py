@@ -23,7 +23,7 @@ SUM, POWER, COMPARE, ATOM = (ARITH_LEVEL["+"], _BINARY["^"].rank, rank("comparis
                              ladder()[-1].rank)
 BINARY_TEXT = {"implies": "->", "iff": "<->", "or": "|", "and": "&", "U": "U", "R": "R", "W": "W"}
 UNARY_TEXT = {"not": "!", "G": "G ", "F": "F ", "X": "X "}
-IDENTIFIER = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
+IDENTIFIER = re.compile(r"[^\W\d]\w*\Z")
 
 
 def wrap(text: str, level: int, minimum: int) -> str:

@@ -141,7 +141,7 @@ def unexpected_character(err: UnexpectedCharacters, text: str, file: str) -> Com
     if char == '"':
         return CompileError("unterminated string", span, hint='close the string with "')
     return CompileError(f"unexpected character {char!r}", span,
-                        hint="identifiers are ASCII letters, digits and _; "
+                        hint="identifiers follow Python's rules (letters such as θ, digits, _); "
                              "see docs/language.md for the operators")
 
 
