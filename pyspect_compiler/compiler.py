@@ -154,7 +154,9 @@ def compile_spec(source: str | SpecFile, backend: str = "hj", spec: str | None =
     problem = impl.system_problem(spec_file.system)
     if problem is not None:
         error = CompileError(problem.message, problem.span, hint=problem.hint)
-        verdicts = {n: Verdict(n, v.root, False, error) for n, v in verdicts.items()}
+        # a spec the checker already rejected keeps its own reason, at its own position
+        verdicts = {n: Verdict(n, v.root, False, error) if v.accepted else v
+                    for n, v in verdicts.items()}
     stages = {"parsed": parsed, "lowered": lowered, "checked": checked}
     guards = tuple(dict.fromkeys(spec_file.guards + decided.guards))
     return Compiled(spec_file, backend, opts, logic, stages, verdicts, allow_over, guards)

@@ -147,26 +147,3 @@ def finite(value: float, span: Span) -> float:
     if not math.isfinite(value):
         raise CompileError("constant expression overflows", span, hint="use smaller numbers")
     return value
-
-
-def affine_degree(expr: A.Expr) -> int:
-    """0 for a constant, 1 for an affine expression; CompileError at the first non-linear term."""
-    if isinstance(expr, A.Num):
-        return 0
-    if isinstance(expr, A.Var):
-        return 1
-    if isinstance(expr, A.Neg):
-        return affine_degree(expr.operand)
-    if isinstance(expr, A.BinOp):
-        left, right = affine_degree(expr.left), affine_degree(expr.right)
-        if expr.op in "+-":
-            return max(left, right)
-        if expr.op == "*" and min(left, right) == 0:
-            return max(left, right)
-        if expr.op == "/" and right == 0:
-            return left
-        if expr.op == "^" and isinstance(expr.right, A.Num) and expr.right.value in (0.0, 1.0):
-            return left * int(expr.right.value)
-    raise CompileError(f"predicate is not linear: '{text_of(expr.span)}'", expr.span,
-                       hint="a predicate must be affine in the states and t, "
-                            "e.g. `0 <= x - 16*t <= 40`")

@@ -1,7 +1,8 @@
 """Resolution of formulas (prop and spec bodies) and of prop references.
 
-Predicates are checked here: they use states and `t` only, must be affine,
-and constant intervals must not be empty. Prop references must name props;
+Predicates are checked here: constant intervals must not be empty. A predicate
+may be nonlinear (`x^2 + y^2 <= 25`); whether a backend can represent it is the
+capability table's business (ir/ops.py's `level`), not the front end's. Prop references must name props;
 cycles among props are reported at the reference that closes them.
 """
 
@@ -11,7 +12,7 @@ from dataclasses import dataclass
 
 from ..diagnostics import CompileError, Span
 from . import ast as A
-from .fold import ROLE_WORDS, Scope, affine_degree, fold
+from .fold import ROLE_WORDS, Scope, fold
 
 TEMPORAL_WORDS = {"G": "G (always)", "F": "F (eventually)", "X": "X (next)", "U": "U (until)",
                   "R": "R (release)", "W": "W (weak until)"}
@@ -75,10 +76,7 @@ def check_prop_ref(ref: A.PropRef, scope: Scope) -> None:
 
 
 def resolve_terms(exprs: tuple[A.Expr, ...], scope: Scope) -> tuple[A.Expr, ...]:
-    out = tuple(fold(e, scope) for e in exprs)
-    for e in out:
-        affine_degree(e)
-    return out
+    return tuple(fold(e, scope) for e in exprs)
 
 
 def resolve_interval(f: A.InInterval, scope: Scope) -> A.InInterval:

@@ -51,9 +51,11 @@ class Interval:
 
 @dataclass(frozen=True)
 class Chain:
-    """`terms[0] ops[0] terms[1] ...` with ops from < <= > >= (closed sets: < is <=)."""
+    """`terms[0] ops[0] terms[1] ...` with ops from < <= > >= (closed sets: < is <=).
 
-    terms: tuple[Affine, ...]
+    A term that is not affine is kept as its resolved expression (ir/level.py)."""
+
+    terms: tuple[Affine | ast.Expr, ...]
     ops: tuple[str, ...]
 
 
@@ -61,8 +63,14 @@ Predicate = Interval | Chain
 
 
 def predicate_names(pred: Predicate) -> set[str]:
+    from .level import expr_names  # level builds on this module
+
     exprs = (pred.expr,) if isinstance(pred, Interval) else pred.terms
-    return {v for e in exprs for v in e.names()}
+    return {v for e in exprs for v in (e.names() if isinstance(e, Affine) else expr_names(e))}
+
+
+def is_affine(pred: Predicate) -> bool:
+    return isinstance(pred, Interval) or all(isinstance(t, Affine) for t in pred.terms)
 
 
 def affine_of(expr: ast.Expr) -> Affine:
@@ -128,7 +136,13 @@ def format_predicate(pred: Predicate) -> str:
     if isinstance(pred, Interval):
         return (f"{format_affine(pred.expr)} in "
                 f"[{format_number(pred.lo)}, {format_number(pred.hi)}]")
-    out = [format_affine(pred.terms[0])]
+    out = [format_term(pred.terms[0])]
     for op, term in zip(pred.ops, pred.terms[1:], strict=True):
-        out += [op, format_affine(term)]
+        out += [op, format_term(term)]
     return " ".join(out)
+
+
+def format_term(term: Affine | ast.Expr) -> str:
+    from .level import expr_text  # level builds on this module
+
+    return format_affine(term) if isinstance(term, Affine) else expr_text(term)

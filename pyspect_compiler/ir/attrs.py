@@ -27,7 +27,8 @@ from typing import Any
 
 from ..frontend.params import number_source
 from ..frontend.printer import format_number
-from .affine import Affine, Chain, Interval, format_predicate, predicate_names
+from .affine import Affine, Chain, Interval, format_predicate, is_affine, predicate_names
+from .level import EXPR_TYPES, decode_expr, expr_json, expr_python, quoted_text
 
 
 def never(value: Any) -> bool:
@@ -137,8 +138,11 @@ KINDS: dict[str, AttrKind] = {k.name: k for k in (
              lambda v: _py_map(v, number_source),
              mentions_time=lambda v: any(name == "t" for name, _ in v)),
     AttrKind("pred", lambda v: isinstance(v, Interval | Chain),
-             lambda v: _json.dumps(format_predicate(v)), _decode_pred, format_predicate,
+             lambda v: _json.dumps(format_predicate(v), ensure_ascii=False), _decode_pred,
+             format_predicate,
              _no_python, mentions_time=lambda v: "t" in predicate_names(v)),
+    AttrKind("expr", lambda v: isinstance(v, EXPR_TYPES), quoted_text, decode_expr, expr_json,
+             expr_python, mentions_time=lambda v: "t" in predicate_names(Chain((v,), ()))),
 )}
 
 
@@ -194,10 +198,19 @@ def flag(key: str) -> Form:
     return Form(lambda a: f"{key}={'true' if a[key] else 'false'}", read)
 
 
+def _format_predicate(a: dict) -> str:
+    """The predicate as written; a nonlinear one in the generic form, which reads it back
+    through the front end (the pretty grammar is affine)."""
+    pred = a["pred"]
+    if is_affine(pred):
+        return format_predicate(pred)
+    return "{pred = " + KINDS["pred"].text(pred) + "}"
+
+
 FORMS: dict[str, Form] = {
     "bounds": Form(lambda a: " ".join(f"{s}=[{format_number(lo)}, {format_number(hi)}]"
                                       for s, lo, hi in a["bounds"]), _read_bounds),
-    "predicate": Form(lambda a: format_predicate(a["pred"]), _read_predicate),
+    "predicate": Form(_format_predicate, _read_predicate),
     "halfspace": Form(_format_halfspace, _read_halfspace),
     "strong": flag("strong"),
 }

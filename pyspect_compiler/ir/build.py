@@ -12,7 +12,8 @@ from __future__ import annotations
 from ..diagnostics import CompileError
 from ..frontend import ast
 from ..utils import gc_paused
-from .affine import Chain, Interval, affine_of, constant_of, ordered
+from .affine import Affine, Chain, Interval, constant_of, ordered
+from .level import is_expr, predicate_term
 from .builder import Builder
 from .core import Program, Value
 
@@ -93,13 +94,22 @@ class _FormulaBuilder:
         if isinstance(node, ast.FalseF):
             return b.emit("false", span=span)
         if isinstance(node, ast.InInterval):
-            pred = Interval(ordered(affine_of(node.expr), self.order),
-                            constant_of(node.lo), constant_of(node.hi))
-            return b.emit("prop", attrs=(("pred", pred),), span=span)
+            return b.emit("prop", attrs=(("pred", self._interval(node)),), span=span)
         if isinstance(node, ast.Compare):
-            terms = tuple(ordered(affine_of(t), self.order) for t in node.terms)
+            terms = tuple(self._term(t) for t in node.terms)
             return b.emit("prop", attrs=(("pred", Chain(terms, tuple(node.ops))),), span=span)
         raise CompileError(f"unexpected formula node {type(node).__name__}", node.span)
+
+    def _term(self, expr: ast.Expr):
+        term = predicate_term(expr)
+        return term if is_expr(term) else ordered(term, self.order)
+
+    def _interval(self, node: ast.InInterval) -> Interval | Chain:
+        """`e in [a, b]`; a nonlinear e as the chain `a <= e <= b`."""
+        lo, hi, term = constant_of(node.lo), constant_of(node.hi), self._term(node.expr)
+        if is_expr(term):
+            return Chain((Affine((), lo), term, Affine((), hi)), ("<=", "<="))
+        return Interval(term, lo, hi)
 
     def _prop(self, ref: ast.PropRef) -> Value:
         if ref.name in self.prop_values:

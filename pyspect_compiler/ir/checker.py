@@ -18,7 +18,7 @@ from ..utils import gc_paused
 from .approx import Approx
 from .core import Instr, Program, SpecBlock, Value, make_instr, make_value
 from .printer import format_instr
-from .typing import TypingContext, infer
+from .typing import TypingContext, Unsupported, infer
 
 
 @dataclass(frozen=True)
@@ -100,7 +100,12 @@ def _rejection(program: Program, block: SpecBlock, reasons: dict[Value, str],
     message = (f"spec `{block.name}` is rejected for {ctx.backend}:"
                f" {format_instr(origin)} is not a certificate")
     span = origin.span if origin.span.line else block.span
-    if block.span.line and not _within(span, block.span):
+    if isinstance(ctx.directions.get(origin.op), Unsupported) and origin.span.line:
+        # the backend cannot build this set at all: blame the text that asks for it (a
+        # predicate in a prop), wherever the spec that uses it is
+        if block.span.line and not _within(span, block.span):
+            notes.append(f"used by spec `{block.name}` at {block.span.location()}")
+    elif block.span.line and not _within(span, block.span):
         # CSE shared the construction with an earlier spec: point at this spec's own text
         notes.append(f"the same construction is written at {span.location()} (computed once)")
         span = block.span

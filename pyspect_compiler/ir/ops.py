@@ -122,7 +122,7 @@ _TEMPORAL = {"temporal": True}
 OPS: dict[str, OpDef] = {o.name: o for o in (
     # logic level: straight from the AST
     _op("prop", "logic", (), R.leaf, (("pred", "pred"),), syntax="predicate",
-        doc="an affine predicate"),
+        doc="a predicate (affine, or with nonlinear terms: ir/level.py)"),
     _op("true", "logic", (), R.leaf, dual="false", doc="the state box"),
     _op("false", "logic", (), R.leaf, dual="true", doc="the empty set"),
     _op("tl.not", "logic", ("arg",), R.logic_not,
@@ -150,6 +150,8 @@ OPS: dict[str, OpDef] = {o.name: o for o in (
         doc="{state: (lo, hi)}; states not named span the state box"),
     _op("halfspace", "set", (), R.leaf, (("coeffs", "coeffs"), ("bound", "float")),
         syntax="halfspace", doc="sum(coeffs[v] * v) <= bound over states and t (closed)"),
+    _op("level", "set", (), R.leaf, (("expr", "expr"),),
+        doc="{z : expr(z, t) <= 0}: a nonlinear predicate's implicit function (closed)"),
     _op("universe", "set", (), R.leaf, doc="the state box"),
     _op("empty", "set", (), R.leaf),
     _op("complement", "set", ("arg",), R.complement, lowers=("tl.not", None),

@@ -19,6 +19,7 @@ from .affine import Affine, Chain, Interval
 from .approx import Approx
 from .attrs import FORMS, KINDS
 from .core import Instr, Program, SpecBlock, Value
+from .level import read_predicate
 from .ops import OPS
 from .types import KINDS as SET_KINDS
 from .types import SetType
@@ -144,10 +145,11 @@ class _Reader:
                 if e is not None}
 
     def predicate_text(self, text: str) -> Interval | Chain:
+        """An affine predicate in the IR's own grammar, else a nonlinear one (ir/level.py)."""
         try:
             return self.predicate(_lark().parse(text, start="predicate"))
         except UnexpectedInput:
-            raise ValueError(f"a predicate, not {text!r}") from None
+            return read_predicate(text)
 
     def predicate(self, node: Tree) -> Interval | Chain:
         if node.data == "interval":

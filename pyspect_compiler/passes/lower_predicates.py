@@ -10,6 +10,11 @@
                            the exact union of the complementary halfspaces
                            (a box's: its 2k outer halfspaces)
 
+    lhs <= rhs, a nonlinear term
+                           level {expr = lhs - rhs} (rhs - lhs for >=): the set where the
+                           implicit function is <= 0 (ir/level.py); its complement is the
+                           level set of the negated function (closed: exact)
+
 A comparison without variables folds to universe or empty.
 """
 
@@ -20,6 +25,7 @@ from ..frontend.params import as_number
 from ..ir.affine import Affine, Chain, Interval
 from ..ir.builder import Builder
 from ..ir.core import Instr, Program, Value
+from ..ir.level import difference, is_expr, negated
 from .base import copy, rebuild, register
 from .simplify import make_nary
 
@@ -34,7 +40,8 @@ def lower_predicates(program: Program) -> Program:
 def lower_predicate(b: Builder, instr: Instr, operands: tuple[Value, ...]) -> Value:
     """The pass's rewrite (reads only the instruction's op, attributes and span)."""
     if instr.op == "prop":
-        return _set_of(b, _constraints(instr.attr("pred")), instr.span)
+        pred = instr.attr("pred")
+        return _set_of(b, _constraints(pred), instr.span, _levels(pred))
     if instr.op in ("true", "false"):
         return b.emit("universe" if instr.op == "true" else "empty", span=instr.span)
     if instr.op == "complement":
@@ -54,6 +61,8 @@ def _constraints(pred: Interval | Chain) -> list[Constraint] | None:
         pairs = list(zip(pred.terms, pred.ops, pred.terms[1:], strict=False))
     out: list[Constraint] = []
     for left, op, right in pairs:
+        if is_expr(left) or is_expr(right):
+            continue  # a level set (_levels)
         diff = left.plus(right.scaled(-1.0)) if op in ("<", "<=") else right.plus(left.scaled(-1))
         if not diff.coeffs:  # a constant comparison: diff < 0 (strict) or diff <= 0
             if diff.const > 0 or (op in ("<", ">") and diff.const >= 0):
@@ -63,7 +72,16 @@ def _constraints(pred: Interval | Chain) -> list[Constraint] | None:
     return out
 
 
-def _set_of(b: Builder, constraints: list[Constraint] | None, span) -> Value:
+def _levels(pred: Interval | Chain) -> list:
+    """The implicit functions (<= 0) of the comparisons with a nonlinear term."""
+    if isinstance(pred, Interval):
+        return []
+    pairs = zip(pred.terms, pred.ops, pred.terms[1:], strict=False)
+    return [difference(left, right) if op in ("<", "<=") else difference(right, left)
+            for left, op, right in pairs if is_expr(left) or is_expr(right)]
+
+
+def _set_of(b: Builder, constraints: list[Constraint] | None, span, levels=()) -> Value:
     if constraints is None:
         return b.emit("empty", span=span)
     bounds: dict[str, list[float]] = {}
@@ -81,6 +99,7 @@ def _set_of(b: Builder, constraints: list[Constraint] | None, span) -> Value:
             return b.emit("empty", span=span)
         bounds_attr = tuple((n, as_number(lo), as_number(hi)) for n, (lo, hi) in box.items())
         parts.insert(0, b.emit("box", (), (("bounds", bounds_attr),), span))
+    parts += [b.emit("level", (), (("expr", e),), span) for e in levels]
     if not parts:
         return b.emit("universe", span=span)
     return b.emit_nary("intersect", parts, span)
@@ -96,12 +115,14 @@ def _complement(b: Builder, value: Value, span) -> Value | None:
     if instr.op in ("universe", "empty"):
         return b.emit("empty" if instr.op == "universe" else "universe", span=span)
     pieces = [b.defn(v) for v in instr.operands] if instr.op == "intersect" else [instr]
-    if not all(p.op in ("box", "halfspace") for p in pieces):
+    if not all(p.op in ("box", "halfspace", "level") for p in pieces):
         return None
     constraints = [c for p in pieces for c in _as_constraints(p)]
     _reject_empty_interior(constraints, span)
     outer: list[Value] = []
     for p in pieces:
+        if p.op == "level":
+            outer.append(b.emit("level", (), (("expr", negated(p.attr("expr"))),), span))
         for coeffs, bound in _as_constraints(p):
             flipped = tuple((v, -c) for v, c in coeffs)
             outer.append(b.emit("halfspace", (), (("coeffs", flipped), ("bound", -bound)), span))
@@ -123,6 +144,8 @@ def _reject_empty_interior(constraints: list[Constraint], span) -> None:
 
 
 def _as_constraints(instr: Instr) -> list[Constraint]:
+    if instr.op == "level":
+        return []
     if instr.op == "halfspace":
         return [(instr.attr("coeffs"), instr.attr("bound"))]
     out: list[Constraint] = []

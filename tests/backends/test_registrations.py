@@ -64,8 +64,8 @@ def test_generated_calls_come_from_the_registration():
     calls = get_backend("hz").registry.calls()
     assert calls["always_d"] == "always_d" and "reach" not in calls
     assert set(get_backend("hj").registry.calls()) == {
-        "box", "halfspace", "universe", "empty", "complement", "intersect", "union", "reach",
-        "rci"}
+        "box", "halfspace", "level", "universe", "empty", "complement", "intersect", "union",
+        "reach", "rci"}
 
 
 def test_option_choices_come_from_the_schema_and_every_one_is_implemented():

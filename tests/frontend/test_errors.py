@@ -48,8 +48,6 @@ CASES = [
     # props
     (SYS + "prop p = u < 1;", 2, 10, "a proposition cannot use input 'u'"),
     (SYS + "prop p = d < 1;", 2, 10, "a proposition cannot use disturbance 'd'"),
-    (SYS + "prop p = x * y <= 1;", 2, 10, "predicate is not linear: 'x * y'"),
-    (SYS + "prop p = 2 * sin(x) < 1;", 2, 14, "predicate is not linear: 'sin(x)'"),
     (SYS + "prop p = x in [5, 1];", 2, 16, "empty interval [5, 1]"),
     ("prop p = 5 <= 1;", 1, 10, "comparison chain describes an empty set"),
     ("prop p = q;\nprop q = r;\nprop r = p;", 3, 10,

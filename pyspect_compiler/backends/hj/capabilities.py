@@ -22,8 +22,8 @@ REGISTRY = Registry(
     backend="hj", domain="continuous",
     wrong_domain=("HJ solves continuous-time problems; {op} is a discrete-time op"
                   " (logic ltl): use the hz backend"),
-    rules={**realize(EXACT, "box", "halfspace", "universe", "empty", "complement", "intersect",
-                     "union"),
+    rules={**realize(EXACT, "box", "halfspace", "level", "universe", "empty", "complement",
+                     "intersect", "union"),  # a level set on the grid is its own function
            **realize(UNDER, "reach", "rci")},  # the paper's convention for grid solutions
     unsupported={"tl.next": next_not_in_ltl_ct("hj's") + ": hj has no pre (use the hz backend)"})
 

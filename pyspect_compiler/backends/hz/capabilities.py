@@ -40,7 +40,10 @@ REGISTRY = Registry(
                   " use the hj backend, or logic ltl"),
     rules={**realize(EXACT, "box", "halfspace", "universe", "empty", "complement", "intersect",
                      "union"),
-           **realize(_stepping, "pre", "until_d", "always_d", "always_until_d")})
+           **realize(_stepping, "pre", "until_d", "always_d", "always_until_d")},
+    unsupported={"level": "a hybrid zonotope is a union of polytopes: hz takes affine"
+                          " predicates only (boxes and linear inequalities); use the hj"
+                          " backend for a nonlinear predicate"})
 
 
 class HZBackend:

@@ -16,6 +16,7 @@ from ...params import param_values
 from .context import ACCURACIES, DTYPES, HJContext, kept, realize, restore
 from .distributed import is_lead
 from .integrators import INTEGRATORS
+from .level import level
 from .policy import HJController, controller
 from .result import HJResult
 from .sets import box, complement, empty, halfspace, intersect, union, universe
@@ -23,6 +24,6 @@ from .solver import rci, reach
 
 __all__ = [
     "ACCURACIES", "DTYPES", "INTEGRATORS", "HJContext", "HJController", "HJResult", "box",
-    "complement", "controller", "empty", "halfspace", "intersect", "is_lead", "kept",
+    "complement", "controller", "empty", "halfspace", "intersect", "is_lead", "kept", "level",
     "param_values", "rci", "reach", "realize", "restore", "union", "universe",
 ]
