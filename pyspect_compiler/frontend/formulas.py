@@ -2,8 +2,8 @@
 
 Predicates are checked here: constant intervals must not be empty. A predicate
 may be nonlinear (`x^2 + y^2 <= 25`); whether a backend can represent it is the
-capability table's business (ir/ops.py's `level`), not the front end's. Prop references must name props;
-cycles among props are reported at the reference that closes them.
+capability table's business (ir/ops.py's `level`), not the front end's.
+Prop references must name props; cycles among props are reported at the reference that closes them.
 """
 
 from __future__ import annotations

@@ -13,9 +13,9 @@ from ..diagnostics import CompileError
 from ..frontend import ast
 from ..utils import gc_paused
 from .affine import Affine, Chain, Interval, constant_of, ordered
-from .level import is_expr, predicate_term
 from .builder import Builder
 from .core import Program, Value
+from .level import is_expr, predicate_term
 
 UNARY = {"not": "tl.not", "G": "tl.always", "F": "tl.eventually", "X": "tl.next"}
 BINARY = {"and": "tl.and", "or": "tl.or", "implies": "tl.implies", "iff": "tl.iff",
