@@ -3,9 +3,11 @@
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from pyspect_compiler.frontend import ast as A
 from pyspect_compiler.ir.affine import Affine, Chain, Interval
 from pyspect_compiler.ir.approx import Approx
 from pyspect_compiler.ir.builder import Builder
+from pyspect_compiler.ir.level import is_expr, predicate_term
 from pyspect_compiler.ir.ops import OPS
 from pyspect_compiler.ir.parser import parse_program
 from pyspect_compiler.ir.printer import format_program
@@ -14,7 +16,7 @@ from pyspect_compiler.ir.verifier import verify
 
 from .spec_helpers import assert_round_trip
 
-NAMES = ("x", "v", "theta", "t")
+NAMES = ("x", "v", "θ", "ψ_1", "t")
 numbers = st.one_of(st.integers(-100, 100).map(float),
                     st.floats(-1e6, 1e6, allow_nan=False, allow_infinity=False))
 nonzero = numbers.filter(lambda c: c != 0)
@@ -26,13 +28,33 @@ predicates = st.one_of(
     st.integers(1, 3).flatmap(lambda n: st.builds(
         Chain, st.lists(affines, min_size=n + 1, max_size=n + 1).map(tuple),
         st.lists(st.sampled_from(["<", "<=", ">", ">="]), min_size=n, max_size=n).map(tuple))))
+def expressions(depth: int = 2):
+    """Resolved nonlinear expressions (every subtree has a variable, as resolution leaves)."""
+    leaves = st.sampled_from([A.Var(n, "time" if n == "t" else "state") for n in NAMES])
+    if depth == 0:
+        return leaves
+    sub = expressions(depth - 1)
+    return st.one_of(
+        leaves,
+        st.builds(A.BinOp, st.sampled_from(["+", "-", "*", "/"]), sub,
+                  st.one_of(sub, numbers.map(A.Num))),
+        st.builds(lambda e, n: A.BinOp("^", e, A.Num(float(n))), sub, st.integers(2, 3)),
+        st.builds(lambda f, e: A.Call(f, (e,)), st.sampled_from(["sqrt", "abs", "cos"]), sub),
+        st.builds(A.Neg, sub))
+
+
+# a term stays an expression only when it is not affine (the builder keeps affine forms)
+nonlinear_chains = st.builds(lambda e, op, c: Chain((e, Affine((), c)), (op,)),
+                             expressions().filter(lambda e: is_expr(predicate_term(e))),
+                             st.sampled_from(["<", "<=", ">", ">="]), numbers)
 bounds = st.lists(st.tuples(st.sampled_from(NAMES[:3]), numbers, numbers), max_size=3,
                   unique_by=lambda b: b[0]).map(
     lambda bs: tuple((n, min(a, b), max(a, b)) for n, a, b in bs))
 LEAF_ATTRS = {
     "box": bounds.map(lambda b: (("bounds", b),)),
     "halfspace": st.builds(lambda c, b: (("coeffs", c), ("bound", b)), coeffs, numbers),
-    "prop": predicates.map(lambda p: (("pred", p),)),
+    "prop": st.one_of(predicates, nonlinear_chains).map(lambda p: (("pred", p),)),
+    "level": expressions().map(lambda e: (("expr", e),)),
     "universe": st.just(()), "empty": st.just(()), "true": st.just(()), "false": st.just(()),
 }
 INNER = [name for name, op in OPS.items() if op.operands]
@@ -51,7 +73,7 @@ def programs(draw):
         for _ in range(draw(st.integers(1, 8))):
             if not values or draw(st.booleans()):
                 op = draw(st.sampled_from(sorted(LEAF_ATTRS)))
-                hint = draw(st.sampled_from([None, "p", "goal"]))
+                hint = draw(st.sampled_from([None, "p", "goal", "φ_0"]))
                 values.append(b.emit(op, (), draw(LEAF_ATTRS[op]), hint=hint))
                 continue
             op = draw(st.sampled_from(INNER))
