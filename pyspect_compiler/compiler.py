@@ -154,12 +154,21 @@ def compile_spec(source: str | SpecFile, backend: str = "hj", spec: str | None =
     problem = impl.system_problem(spec_file.system)
     if problem is not None:
         error = CompileError(problem.message, problem.span, hint=problem.hint)
-        # a spec the checker already rejected keeps its own reason, at its own position
-        verdicts = {n: Verdict(n, v.root, False, error) if v.accepted else v
-                    for n, v in verdicts.items()}
+        verdicts = {n: v if _unrepresentable(checked, n, v, impl) else
+                    Verdict(n, v.root, False, error) for n, v in verdicts.items()}
     stages = {"parsed": parsed, "lowered": lowered, "checked": checked}
     guards = tuple(dict.fromkeys(spec_file.guards + decided.guards))
     return Compiled(spec_file, backend, opts, logic, stages, verdicts, allow_over, guards)
+
+
+def _unrepresentable(program: Program, spec: str, verdict: Verdict, impl: Any) -> bool:
+    """A spec rejected for a set the backend cannot represent whatever the system (an op its
+    registration refuses with a reason: a nonlinear predicate on hz) keeps that reason, at
+    that predicate; otherwise the system's problem is the one to fix first."""
+    if verdict.accepted:
+        return False
+    refused = impl.registry.unsupported
+    return any(i.op in refused for i in program.cone(program.block(spec).root))
 
 
 def _option_text(value: Any) -> str:
