@@ -85,7 +85,8 @@ def _verdict_json(compiled: Compiled, v: Verdict) -> dict[str, Any]:
 
 
 def var_names(decls: tuple[VarDecl, ...]) -> list[str]:
-    return [d.name + (" (periodic)" if d.periodic else "") for d in decls]
+    return [d.name + (" (periodic)" if d.periodic else " (open)" if d.open else "")
+            for d in decls]
 
 
 def summarize(spec_file: SpecFile) -> dict:

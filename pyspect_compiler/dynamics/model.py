@@ -45,6 +45,7 @@ class HJSystem:
     dist_gain: Callable[[Sequence], list] | None = None
     # flow(zs, us, ds) -> [n arrays]; us/ds are sequences of scalars or arrays
     flow: Callable[[Sequence, Sequence, Sequence], list] | None = None
+    open_axes: tuple[bool, ...] = ()  # per state: a window of an unbounded axis; () for none
 
     @property
     def n(self) -> int:

@@ -199,6 +199,7 @@ class VarDecl:
     span: Span = span_field()
     lo_expr: Expr | None = field(default=None, compare=False, repr=False)
     hi_expr: Expr | None = field(default=None, compare=False, repr=False)
+    open: bool = False  # a window of an unbounded axis (`state x in [a, b] open;`)
 
 
 @dataclass(frozen=True)

@@ -138,7 +138,7 @@ def format_value(value: A.OptionValue) -> str:
 def format_system(system: A.System) -> list[str]:
     lines = [f"system {system.name} {{"]
     for var in system.states + system.inputs + system.disturbances:
-        periodic = " periodic" if var.periodic else ""
+        periodic = " periodic" if var.periodic else " open" if var.open else ""
         lines.append(f"  {var.role} {var.name} in [{format_expr(A.Num(var.lo))}, "
                      f"{format_expr(A.Num(var.hi))}]{periodic};")
     for eq in system.equations:

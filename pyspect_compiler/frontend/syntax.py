@@ -23,7 +23,8 @@ DECLARATION_STARTERS = {"LOGIC", "CONST", "SYSTEM", "PROP", "SPEC", "HORIZON", "
 SYSTEM_STARTERS = {"STATE", "INPUT", "DISTURBANCE"}
 
 WORDS = {"NAME": "a name", "NUMBER": "a number", "STRING": "a string", "CMP": "a comparison",
-         "$END": "the end of the file", "PERIODIC": "'periodic'"}
+         "$END": "the end of the file", "PERIODIC": "'periodic'",
+         "OPEN": "'open'"}
 
 
 class NamesEverywhere:

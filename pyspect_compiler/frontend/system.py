@@ -46,7 +46,8 @@ def resolve_bounds(var: A.VarDecl, kinds: dict[str, str], consts: dict[str, floa
     if var.role == "state" and lo.value == hi.value:
         raise CompileError(f"empty state interval [{lo.value:g}, {hi.value:g}] for {var.name}",
                            span, hint="a state's box needs a positive width")
-    return A.VarDecl(var.name, var.role, lo.value, hi.value, var.periodic, var.span, lo, hi)
+    return A.VarDecl(var.name, var.role, lo.value, hi.value, var.periodic, var.span, lo, hi,
+                     open=var.open)
 
 
 def check_equations(equations: list[tuple[A.Equation, Span]],

@@ -251,13 +251,15 @@ class AstBuilder:
     def backend_decl(self, meta, name, *options):
         return BackendItem(str(name), self._span(name), options, self._span(meta))
 
-    def _var(self, role, meta, name, interval, periodic=None):
+    def _var(self, role, meta, name, interval, axis=None):
         lo, hi, _ = interval
-        return Declared(A.VarDecl(str(name), role, math.nan, math.nan, periodic is not None,
-                                  self._span(meta), lo, hi), self._span(name))
+        kind = None if axis is None else str(axis)
+        return Declared(A.VarDecl(str(name), role, math.nan, math.nan, kind == "periodic",
+                                  self._span(meta), lo, hi, open=kind == "open"),
+                        self._span(name))
 
-    def state_decl(self, meta, name, interval, periodic=None):
-        return self._var("state", meta, name, interval, periodic)
+    def state_decl(self, meta, name, interval, axis=None):
+        return self._var("state", meta, name, interval, axis)
 
     def input_decl(self, meta, name, interval):
         return self._var("input", meta, name, interval)

@@ -56,6 +56,13 @@ def _dynamics(system: System) -> tuple[str, str]:
     return src, "affine=False, flow=flow"
 
 
+def _open(system: System) -> str:
+    """`open_axes=(...)` when a state is open (a window of an unbounded axis), else nothing."""
+    if not any(s.open for s in system.states):
+        return ""
+    return f" open_axes={literal(tuple(bool(s.open) for s in system.states))},"
+
+
 def _bounds(decls) -> str:
     lo = ", ".join(number_source(d.lo) for d in decls)
     hi = ", ".join(number_source(d.hi) for d in decls)
@@ -82,7 +89,7 @@ D_LO, D_HI = {_bounds(system.disturbances)}
 SYSTEM = HJSystem(
     state_names={names(system.states)}, input_names={names(system.inputs)},
     dist_names={names(system.disturbances)}, state_lo=STATE_LO, state_hi=STATE_HI,
-    periodic={literal(tuple(bool(s.periodic) for s in system.states))},
+    periodic={literal(tuple(bool(s.periodic) for s in system.states))},{_open(system)}
     u_lo=U_LO, u_hi=U_HI, d_lo=D_LO, d_hi=D_HI,
     {kwargs})'''
 

@@ -65,6 +65,12 @@ class HZBackend:
     def system_problem(self, system: System | None) -> SystemProblem | None:
         if system is None:
             return None
+        window = next((s for s in system.states if s.open), None)
+        if window is not None:
+            return SystemProblem(
+                f"the hz backend needs a bounded state box: state `{window.name}` is open",
+                window.span, "a hybrid zonotope is bounded: drop `open` for hz (the interval"
+                             " is then the universe), or use the hj backend")
         return problem_of(linear_matrices, system)  # linear dynamics, no disturbance
 
     def preflight(self, compiled: Any, specs: Sequence[str]) -> None:

@@ -60,7 +60,7 @@ class HJContext:
         self.system = system
         self.accuracy, self.integrator, self.dtype = accuracy, integrator, dtype
         self.grid = Grid.over_box(system.state_names, system.state_lo, system.state_hi,
-                                  grid, system.periodic, dtype)
+                                  grid, system.periodic, dtype, system.open_axes)
         shard = (shard,) if isinstance(shard, str) else shard
         self.layout = Layout(self.grid.names, self.grid.shape, devices,
                              shard_axis(self.grid.names, self.grid.shape, self.grid.periodic,

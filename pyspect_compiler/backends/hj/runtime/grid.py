@@ -1,7 +1,9 @@
 """The grid over the state box, and ghost cells for the spatial schemes.
 
 Non-periodic axes include both box ends (hi - lo spans n - 1 cells); periodic
-axes leave out the upper end, which is the lower end again.
+axes leave out the upper end, which is the lower end again. An open axis (a
+window of an unbounded axis, `state x in [a, b] open;`) has no wall: its ghost
+cells extrapolate away from zero, as hj_reachability's default boundary does.
 """
 
 from __future__ import annotations
@@ -23,10 +25,12 @@ class Grid:
     periodic: tuple[bool, ...]
     axes: tuple[np.ndarray, ...]
     spacing: tuple[float, ...]
+    open: tuple[bool, ...] = ()  # per axis; () for none
 
     @classmethod
     def over_box(cls, names: Sequence[str], lo: Sequence[float], hi: Sequence[float],
-                 shape: Sequence[int], periodic: Sequence[bool], dtype: str) -> Grid:
+                 shape: Sequence[int], periodic: Sequence[bool], dtype: str,
+                 open_axes: Sequence[bool] = ()) -> Grid:
         if not len(names) == len(lo) == len(hi) == len(shape) == len(periodic):
             raise ValueError(f"grid has {len(shape)} axes for {len(names)} states")
         axes, spacing = [], []
@@ -37,7 +41,22 @@ class Grid:
             axes.append((a + step * np.arange(n)).astype(dtype))
             spacing.append(float(step))
         return cls(tuple(names), tuple(map(float, lo)), tuple(map(float, hi)),
-                   tuple(map(int, shape)), tuple(map(bool, periodic)), tuple(axes), tuple(spacing))
+                   tuple(map(int, shape)), tuple(map(bool, periodic)), tuple(axes), tuple(spacing),
+                   tuple(map(bool, open_axes)) if any(open_axes) else ())
+
+    def is_open(self, axis: int) -> bool:
+        return bool(self.open) and self.open[axis]
+
+    def walled(self, axis: int) -> bool:
+        """Whether the box's face along `axis` is a wall (not periodic, not open)."""
+        return not self.periodic[axis] and not self.is_open(axis)
+
+    def ghost(self, edge, inner, k, axis: int):
+        """The value k cells past an end, from the end point and its inner neighbour: linear,
+        floored by the wall (k times the largest cell); on an open axis away from zero."""
+        if self.is_open(axis):
+            return edge + jnp.sign(edge) * jnp.abs(edge - inner) * k
+        return jnp.maximum(edge + k * (edge - inner), k * max(self.spacing))
 
     @property
     def ndim(self) -> int:
@@ -78,6 +97,7 @@ class Grid:
         box wall (k cells out: k times the largest cell, see solver.within_box):
         the box is a constraint of every solve, so a state outside it is never
         inside a set, and a trajectory forced across the face gains value there.
+        Open axes extrapolate away from zero (`ghost`).
         """
         n = self.shape[axis]
         ax = values.ndim - self.ndim + axis
@@ -95,14 +115,12 @@ class Grid:
         index = _line(n + 2 * width, ax, values.ndim, values.dtype)
         before_first = width - index  # cells before the first point (> 0 in the head)
         after_last = index - (n + width - 1)  # cells after the last point (> 0 in the tail)
-        wall = max(self.spacing)
-        head = jnp.maximum(first + before_first * (first - second), before_first * wall)
-        tail = jnp.maximum(last + after_last * (last - before), after_last * wall)
+        head = self.ghost(first, second, before_first, axis)
+        tail = self.ghost(last, before, after_last, axis)
         config = [(0, 0, 0)] * values.ndim
         config[ax] = (width, width, 0)
         padded = lax.pad(values, jnp.zeros((), values.dtype), config)
         return jnp.where(before_first > 0, head, jnp.where(after_last > 0, tail, padded))
-
     def shifted(self, values, axis: int, offset: int):
         """`values` read `offset` points along grid axis `axis`, ghost cells past the ends.
 
@@ -123,18 +141,15 @@ class Grid:
         if self.periodic[axis]:
             wrapped = _moved(values, ax, offset - n if offset > 0 else offset + n)
             return jnp.where((index >= n) | (index < 0), wrapped, moved)
-        wall = max(self.spacing)
         if offset > 0:
             last = lax.slice_in_dim(values, n - 1, n, axis=ax)
             before = lax.slice_in_dim(values, n - 2, n - 1, axis=ax)
             k = (index - (n - 1)).astype(values.dtype)      # cells past the last point
-            ghost = jnp.maximum(last + k * (last - before), k * wall)
-            return jnp.where(index > n - 1, ghost, moved)
+            return jnp.where(index > n - 1, self.ghost(last, before, k, axis), moved)
         first = lax.slice_in_dim(values, 0, 1, axis=ax)
         second = lax.slice_in_dim(values, 1, 2, axis=ax)
         k = (-index).astype(values.dtype)                   # cells before the first point
-        ghost = jnp.maximum(first + k * (first - second), k * wall)
-        return jnp.where(index < 0, ghost, moved)
+        return jnp.where(index < 0, self.ghost(first, second, k, axis), moved)
 
 
 def _moved(values, axis: int, offset: int):

@@ -17,6 +17,8 @@ from ...result import GridPlane, GridView, Report
 from .grid import Grid
 
 BOUNDARY_WARNING = "warning: the set touches the grid boundary; values there are extrapolated"
+OPEN_WARNING = ("warning: the set reaches the edge of the open window of {}: it depends on"
+                " values extrapolated beyond the window (widen the window to check)")
 
 
 @dataclass(frozen=True)
@@ -79,11 +81,26 @@ class HJResult(HasPolicy):
         """True when the set reaches a face of the grid (values there are extrapolated)."""
         return bool(np.any(self.at(t)[self.grid.boundary_mask()] <= 0.0))
 
+    def open_edges(self, t: float = 0.0) -> tuple[str, ...]:
+        """The open axes (windows of unbounded axes) at whose edges the set lies: there the
+        result depends on the values extrapolated beyond the window."""
+        inside = np.asarray(self.at(t)) <= 0.0
+        names = []
+        for axis, name in enumerate(self.grid.names):
+            if self.grid.is_open(axis):
+                ends = np.take(inside, [0, -1], axis=axis)
+                names += [name] if ends.any() else []
+        return tuple(names)
+
     def report(self) -> Report:
         fraction, boundary = self.fraction(), bool(self.touches_boundary())
         fields: dict[str, Any] = {"fraction": fraction, "touches_boundary": boundary}
-        return Report(fields, (), (BOUNDARY_WARNING,) if boundary else (),
-                      f"{fraction:.4f} of grid")
+        warnings = (BOUNDARY_WARNING,) if boundary else ()
+        edges = self.open_edges()
+        if edges:
+            fields["open_edges"] = list(edges)
+            warnings += (OPEN_WARNING.format(", ".join(edges)),)
+        return Report(fields, (), warnings, f"{fraction:.4f} of grid")
 
     def grid_view(self, t: float = 0.0) -> GridView:
         return GridView(tuple(np.asarray(a) for a in self.grid.axes), np.asarray(self.at(t)))

@@ -47,7 +47,7 @@ def within_box(ctx, constraint):
     """
     grid, zs = ctx.grid, ctx.mesh()
     walls = [(jnp.abs(zs[i] - (grid.lo[i] + grid.hi[i]) / 2) - (grid.hi[i] - grid.lo[i]) / 2)
-             * grid.wall_slope(i) for i in range(grid.ndim) if not grid.periodic[i]]
+             * grid.wall_slope(i) for i in range(grid.ndim) if grid.walled(i)]
     if not walls:
         return constraint
     return intersect(ctx, constraint, ctx.cast(reduce(jnp.maximum, walls)))
