@@ -41,8 +41,9 @@ def ours(shape):
 
 
 def theirs(shape):
-    cold = timed(lambda: oracle.air3d_brt(LO, HI, shape, HORIZON))
-    warm = timed(lambda: oracle.air3d_brt(LO, HI, shape, HORIZON))
+    solve = oracle.air3d_solver(LO, HI, shape, HORIZON)  # built once, as its users do
+    cold = timed(solve)
+    warm = timed(solve)
     return warm[0], cold[1], warm[1]
 
 

@@ -118,3 +118,13 @@ def test_semantics_has_the_headings_and_the_type_rule_markers():
     semantics, rules = lines.index("## Semantics"), lines.index("## Type rules")
     begin = lines.index("<!-- type-rules:begin -->")
     assert semantics < rules < begin < lines.index("<!-- type-rules:end -->")
+
+
+def test_readme_shows_air3d_whole_and_its_real_hz_rejection(capsys, monkeypatch):
+    listing, _run, _bench, shown = code_blocks_after(README, "`specs/air3d.spec`, whole:", 4)
+    assert listing == (REPO / "specs" / "air3d.spec").read_text(encoding="utf-8")
+    monkeypatch.chdir(REPO)
+    command, *output = shown.rstrip("\n").split("\n")
+    assert command == "$ pyspect check specs/air3d.spec --backend hz"
+    assert main(command.split()[2:]) == 2
+    assert capsys.readouterr().out.rstrip("\n").split("\n") == output

@@ -75,18 +75,30 @@ def interpolate_tube(tube, horizon: float, time_to_go):
     return (1 - w) * tube[k] + w * tube[k + 1]
 
 
-def air3d_brt(lo, hi, shape, horizon: float, radius: float = 5.0) -> np.ndarray:
-    """hj_reachability's quickstart: the Air3D capture set's backward reachable tube at
-    t = 0 (V <= 0: the pursuer can capture within `horizon`), heading axis periodic,
-    WENO5 + TVD-RK3 ("very_high"), its default boundary (extrapolation away from zero)."""
+def air3d_solver(lo, hi, shape, horizon: float, radius: float = 5.0):
+    """hj_reachability's quickstart, built once: a callable returning the Air3D capture
+    set's backward reachable tube at t = 0 (V <= 0: the pursuer can capture within
+    `horizon`), heading axis periodic, WENO5 + TVD-RK3 ("very_high"), its default boundary
+    (extrapolation away from zero). Grid, dynamics and settings are made here once, so a
+    second call reuses the compiled `hj.step` (its jit keys on them)."""
     hj_grid = hj.Grid.from_lattice_parameters_and_boundary_conditions(
         hj.sets.Box(np.asarray(lo, dtype=float), np.asarray(hi, dtype=float)), tuple(shape),
         periodic_dims=2)
     capture = jnp.linalg.norm(hj_grid.states[..., :2], axis=-1) - radius
     settings = hj.SolverSettings.with_accuracy(
         "very_high", hamiltonian_postprocessor=hj.solver.backwards_reachable_tube)
-    return np.asarray(hj.step(settings, hj.systems.Air3d(), hj_grid, 0.0, capture, -horizon,
-                              progress_bar=False))
+    dynamics = hj.systems.Air3d()
+
+    def solve() -> np.ndarray:
+        values = hj.step(settings, dynamics, hj_grid, 0.0, capture, -horizon,
+                         progress_bar=False)
+        return np.asarray(values.block_until_ready())
+
+    return solve
+
+
+def air3d_brt(lo, hi, shape, horizon: float, radius: float = 5.0) -> np.ndarray:
+    return air3d_solver(lo, hi, shape, horizon, radius)()
 
 
 def sign_agreement(safe: np.ndarray, brt: np.ndarray) -> float:
