@@ -22,6 +22,7 @@ from .frontend import parse
 from .frontend.ast import SpecFile
 from .frontend.overrides import apply_overrides, backend_options
 from .frontend.windows import check_windows
+from .frontend.params import Decisions
 from .ir.build import build_program
 from .ir.checker import Verdict, check
 from .ir.core import Program, Value
@@ -44,6 +45,7 @@ class Compiled:
     verdicts: Mapping[str, Verdict] = field(default_factory=dict)
     allow_over: bool = False
     warnings: tuple[CompileError, ...] = ()  # e.g. a window clipped at the horizon
+    guards: tuple[tuple[str, bool], ...] = ()  # param comparisons it relied on (frontend/params)
     # the loaded program and its context per run() request: a second run() reuses them
     kept: dict = field(default_factory=dict, compare=False, repr=False)
 
@@ -146,17 +148,32 @@ def compile_spec(source: str | SpecFile, backend: str = "hj", spec: str | None =
     logic = spec_file.logic or impl.default_logic
     warnings = check_windows(spec_file, *impl.window_step(opts, spec_file.system,
                                                           spec_file.horizon), only=spec)
-    parsed = build_program(spec_file, backend, logic, spec)
-    lowered = run_pipeline(parsed, passes or default_pipeline(logic), verify_each)
-    rewrites = impl.passes(opts)  # the backend's own (hz: G (C U T) as one chain)
-    realized = run_pipeline(lowered, rewrites, verify_each) if rewrites else lowered
-    checked, verdicts = check(realized, typing_context(impl, opts, spec_file.system), allow_over)
+    with Decisions() as decided:  # comparisons of params that the passes and checker make
+        parsed = build_program(spec_file, backend, logic, spec)
+        lowered = run_pipeline(parsed, passes or default_pipeline(logic), verify_each)
+        rewrites = impl.passes(opts)  # the backend's own (hz: G (C U T) as one chain)
+        realized = run_pipeline(lowered, rewrites, verify_each) if rewrites else lowered
+        checked, verdicts = check(realized, typing_context(impl, opts, spec_file.system),
+                                  allow_over)
     problem = impl.system_problem(spec_file.system)
     if problem is not None:
         error = CompileError(problem.message, problem.span, hint=problem.hint)
-        verdicts = {n: Verdict(n, v.root, False, error) for n, v in verdicts.items()}
+        verdicts = {n: v if _unrepresentable(checked, n, v, impl) else
+                    Verdict(n, v.root, False, error) for n, v in verdicts.items()}
     stages = {"parsed": parsed, "lowered": lowered, "checked": checked}
-    return Compiled(spec_file, backend, opts, logic, stages, verdicts, allow_over, warnings)
+    guards = tuple(dict.fromkeys(spec_file.guards + decided.guards))
+    return Compiled(spec_file, backend, opts, logic, stages, verdicts, allow_over,
+                    warnings=warnings, guards=guards)
+
+
+def _unrepresentable(program: Program, spec: str, verdict: Verdict, impl: Any) -> bool:
+    """A spec rejected for a set the backend cannot represent whatever the system (an op its
+    registration refuses with a reason: a nonlinear predicate on hz) keeps that reason, at
+    that predicate; otherwise the system's problem is the one to fix first."""
+    if verdict.accepted:
+        return False
+    refused = impl.registry.unsupported
+    return any(i.op in refused for i in program.cone(program.block(spec).root))
 
 
 def _option_text(value: Any) -> str:

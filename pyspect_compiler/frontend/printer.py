@@ -9,6 +9,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 from . import ast as A
+from .params import ParamValue
 from .precedence import ladder, rank
 
 # Binding strength (1 loosest) and associativity, read from the grammar's ladder.
@@ -22,7 +23,7 @@ SUM, POWER, COMPARE, ATOM = (ARITH_LEVEL["+"], _BINARY["^"].rank, rank("comparis
                              ladder()[-1].rank)
 BINARY_TEXT = {"implies": "->", "iff": "<->", "or": "|", "and": "&", "U": "U", "R": "R", "W": "W"}
 UNARY_TEXT = {"not": "!", "G": "G ", "F": "F ", "X": "X "}
-IDENTIFIER = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
+IDENTIFIER = re.compile(r"[^\W\d]\w*\Z")
 
 
 def wrap(text: str, level: int, minimum: int) -> str:
@@ -41,6 +42,7 @@ class ExprStyle:
     exact: bool = True
     name_of: Callable[[str], str] = str
     call: Callable[[str, list[str]], str] = lambda f, args: f"{f}({', '.join(args)})"
+    params: bool = False  # a `param` as its source over P (generated programs), not its value
 
 
 SPEC_TEXT = ExprStyle()
@@ -62,6 +64,8 @@ def render_expr(e: A.Expr, style: ExprStyle = SPEC_TEXT) -> str:
         return f"({text})" if parens else text
 
     if isinstance(e, A.Num):
+        if style.params and isinstance(e.value, ParamValue):
+            return e.value.source  # read from P when the program runs (frontend/params.py)
         if str(e.value).startswith("-"):  # printed as a negation, which resolution folds back
             return "-" + format_number(-e.value)
         return format_number(e.value)
@@ -141,7 +145,7 @@ def format_value(value: A.OptionValue) -> str:
 def format_system(system: A.System) -> list[str]:
     lines = [f"system {system.name} {{"]
     for var in system.states + system.inputs + system.disturbances:
-        periodic = " periodic" if var.periodic else ""
+        periodic = " periodic" if var.periodic else " open" if var.open else ""
         lines.append(f"  {var.role} {var.name} in [{format_expr(A.Num(var.lo))}, "
                      f"{format_expr(A.Num(var.hi))}]{periodic};")
     for eq in system.equations:
@@ -153,7 +157,8 @@ def format_system(system: A.System) -> list[str]:
 def format_spec_file(spec_file: A.SpecFile) -> str:
     """The whole file as spec text, one declaration per line."""
     lines = [f"logic {spec_file.logic};"] if spec_file.logic else []
-    lines += [f"const {c.name} = {format_expr(c.expr)};" for c in spec_file.consts]
+    lines += [f"{'param' if c.param else 'const'} {c.name} = {format_expr(c.expr)};"
+              for c in spec_file.consts]
     if spec_file.system is not None:
         lines += format_system(spec_file.system)
     lines += [f"prop {p.name} = {format_formula(p.body)};" for p in spec_file.props]

@@ -23,7 +23,8 @@ DECLARATION_STARTERS = {"LOGIC", "CONST", "SYSTEM", "PROP", "SPEC", "HORIZON", "
 SYSTEM_STARTERS = {"STATE", "INPUT", "DISTURBANCE"}
 
 WORDS = {"NAME": "a name", "NUMBER": "a number", "STRING": "a string", "CMP": "a comparison",
-         "$END": "the end of the file", "PERIODIC": "'periodic'"}
+         "$END": "the end of the file", "PERIODIC": "'periodic'",
+         "OPEN": "'open'"}
 
 
 class NamesEverywhere:
@@ -141,7 +142,7 @@ def unexpected_character(err: UnexpectedCharacters, text: str, file: str) -> Com
     if char == '"':
         return CompileError("unterminated string", span, hint='close the string with "')
     return CompileError(f"unexpected character {char!r}", span,
-                        hint="identifiers are ASCII letters, digits and _; "
+                        hint="identifiers follow Python's rules (letters such as θ, digits, _); "
                              "see docs/language.md for the operators")
 
 
@@ -167,7 +168,7 @@ def describe(expected: set[str]) -> str:
     if expected >= EXPRESSION_STARTERS:
         return "an expression"
     if expected & DECLARATION_STARTERS:
-        return "a declaration (logic, const, system, prop, spec, horizon, backend)"
+        return "a declaration (logic, const, param, system, prop, spec, horizon, backend)"
     if "STRING" in expected:
         return "an option value (a number, a name, a string, true/false or a list)"
     if "QUOTE" in expected:

@@ -12,6 +12,7 @@ from dataclasses import dataclass
 
 from ..diagnostics import CompileError
 from ..frontend import ast
+from ..frontend.params import as_number
 from ..frontend.printer import format_number
 
 Coeffs = tuple[tuple[str, float], ...]
@@ -50,9 +51,11 @@ class Interval:
 
 @dataclass(frozen=True)
 class Chain:
-    """`terms[0] ops[0] terms[1] ...` with ops from < <= > >= (closed sets: < is <=)."""
+    """`terms[0] ops[0] terms[1] ...` with ops from < <= > >= (closed sets: < is <=).
 
-    terms: tuple[Affine, ...]
+    A term that is not affine is kept as its resolved expression (ir/level.py)."""
+
+    terms: tuple[Affine | ast.Expr, ...]
     ops: tuple[str, ...]
 
 
@@ -60,14 +63,20 @@ Predicate = Interval | Chain
 
 
 def predicate_names(pred: Predicate) -> set[str]:
+    from .level import expr_names  # level builds on this module
+
     exprs = (pred.expr,) if isinstance(pred, Interval) else pred.terms
-    return {v for e in exprs for v in e.names()}
+    return {v for e in exprs for v in (e.names() if isinstance(e, Affine) else expr_names(e))}
+
+
+def is_affine(pred: Predicate) -> bool:
+    return isinstance(pred, Interval) or all(isinstance(t, Affine) for t in pred.terms)
 
 
 def affine_of(expr: ast.Expr) -> Affine:
     """The affine form of a resolved arithmetic expression over states and `t`."""
     if isinstance(expr, ast.Num):
-        return Affine((), float(expr.value))
+        return Affine((), as_number(expr.value))
     if isinstance(expr, ast.Var):
         if expr.role not in ("state", "time"):
             raise CompileError(f"a predicate cannot mention the {expr.role} `{expr.name}`",
@@ -127,7 +136,13 @@ def format_predicate(pred: Predicate) -> str:
     if isinstance(pred, Interval):
         return (f"{format_affine(pred.expr)} in "
                 f"[{format_number(pred.lo)}, {format_number(pred.hi)}]")
-    out = [format_affine(pred.terms[0])]
+    out = [format_term(pred.terms[0])]
     for op, term in zip(pred.ops, pred.terms[1:], strict=True):
-        out += [op, format_affine(term)]
+        out += [op, format_term(term)]
     return " ".join(out)
+
+
+def format_term(term: Affine | ast.Expr) -> str:
+    from .level import expr_text  # level builds on this module
+
+    return format_affine(term) if isinstance(term, Affine) else expr_text(term)

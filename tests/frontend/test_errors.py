@@ -11,7 +11,7 @@ import pytest
 import pyspect_compiler
 from pyspect_compiler import CompileError, compile_spec, parse
 from pyspect_compiler.frontend import parse_file
-from pyspect_compiler.frontend.overrides import apply_overrides
+from pyspect_compiler.frontend.overrides import apply_overrides, split_params
 
 SYS = ("system s { state x in [0, 1]; state y in [0, 1]; input u in [0, 1];"
        " disturbance d in [0, 1]; x' = u; y' = x; }\n")
@@ -22,13 +22,14 @@ CASES = [
     ("spec s = G (p &);", 1, 16, "unexpected ')'; expected a formula"),
     ("prop p = true;\nspec s = G p", 2, 13, "unexpected end of file; expected ';'"),
     ("spec s = G p;;", 1, 14, "unexpected ';'; expected a declaration "
-                              "(logic, const, system, prop, spec, horizon, backend)"),
+                              "(logic, const, param, system, prop, spec, horizon, backend)"),
     ("spec s = G;", 1, 11, "unexpected ';'; expected a formula"),
+    ("param a = 1; param b = 2 * a;", 1, 24, "param 'b' is defined by another param"),
     ("prop p = 3 $ 4;", 1, 12, "unexpected character '$'"),
     ("prop p = true; /* open", 1, 16, "unterminated comment"),
     ('backend hj { accuracy = "weno5; }', 1, 25, "unterminated string"),
     ("consts a = 1;", 1, 1, "unexpected name 'consts'; expected a declaration "
-                            "(logic, const, system, prop, spec, horizon, backend)"),
+                            "(logic, const, param, system, prop, spec, horizon, backend)"),
     ("prop p = true;\nspec s = p Until p;", 2, 12, "unexpected name 'Until'; "
                                                    "expected an operator or ';'"),
     ("spec s = 1 + 2;", 1, 10, "expected a formula, found an arithmetic expression"),
@@ -47,8 +48,6 @@ CASES = [
     # props
     (SYS + "prop p = u < 1;", 2, 10, "a proposition cannot use input 'u'"),
     (SYS + "prop p = d < 1;", 2, 10, "a proposition cannot use disturbance 'd'"),
-    (SYS + "prop p = x * y <= 1;", 2, 10, "predicate is not linear: 'x * y'"),
-    (SYS + "prop p = 2 * sin(x) < 1;", 2, 14, "predicate is not linear: 'sin(x)'"),
     (SYS + "prop p = x in [5, 1];", 2, 16, "empty interval [5, 1]"),
     ("prop p = 5 <= 1;", 1, 10, "comparison chain describes an empty set"),
     ("prop p = q;\nprop q = r;\nprop r = p;", 3, 10,
@@ -156,6 +155,8 @@ def outside_parse_messages(tmp_path: Path) -> list[str]:
                 lambda: apply_overrides(spec_file, ["hj.grid="]),
                 lambda: apply_overrides(spec_file, ["grid"]),
                 lambda: spec_file.spec("nope"),
+                lambda: split_params(["param.a=fast"]), lambda: split_params(["param.1a=2"]),
+                lambda: parse(SYS, params={"a_max": 2.0}),
                 lambda: compile_spec(parse(SYS + "prop p = true;\nspec s = F[0, 0.3] p;\n"
                                            "horizon 1;"), "hz")]
     clipped = compile_spec(parse(SYS + "prop p = true;\nspec s = F[0, 2] p;\nhorizon 1;"), "hz")

@@ -42,7 +42,10 @@ REGISTRY = Registry(
                      "union"),
            # windowed: exact by the sliding window also over temporal operands
            **realize(_stepping, "pre", "until_d", "always_d", "always_until_d", "until_for",
-                     "always_for", "pre_for")})
+                     "always_for", "pre_for")},
+    unsupported={"level": "a hybrid zonotope is a union of polytopes: hz takes affine"
+                          " predicates only (boxes and linear inequalities); use the hj"
+                          " backend for a nonlinear predicate"})
 
 
 class HZBackend:
@@ -72,6 +75,12 @@ class HZBackend:
     def system_problem(self, system: System | None) -> SystemProblem | None:
         if system is None:
             return None
+        window = next((s for s in system.states if s.open), None)
+        if window is not None:
+            return SystemProblem(
+                f"the hz backend needs a bounded state box: state `{window.name}` is open",
+                window.span, "a hybrid zonotope is bounded: drop `open` for hz (the interval"
+                             " is then the universe), or use the hj backend")
         return problem_of(linear_matrices, system)  # linear dynamics, no disturbance
 
     def preflight(self, compiled: Any, specs: Sequence[str]) -> None:

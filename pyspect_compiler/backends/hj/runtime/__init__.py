@@ -12,9 +12,11 @@ under jax.distributed every process runs the program and is_lead() says
 which one prints and saves (distributed.py).
 """
 
-from .context import ACCURACIES, DTYPES, HJContext, realize
+from ...params import param_values
+from .context import ACCURACIES, DTYPES, HJContext, kept, realize, restore
 from .distributed import is_lead
 from .integrators import INTEGRATORS
+from .level import level
 from .policy import HJController, controller
 from .result import HJResult
 from .sets import box, complement, empty, halfspace, intersect, union, universe
@@ -23,6 +25,7 @@ from .window import always_for, pre_for, until_for
 
 __all__ = [
     "ACCURACIES", "DTYPES", "INTEGRATORS", "HJContext", "HJController", "HJResult", "always_for",
-    "box", "complement", "controller", "empty", "halfspace", "intersect", "is_lead", "pre_for",
-    "rci", "reach", "realize", "union", "universe", "until_for",
+    "box", "complement", "controller", "empty", "halfspace", "intersect", "is_lead", "kept",
+    "level", "param_values", "pre_for", "rci", "reach", "realize", "restore", "union",
+    "universe", "until_for",
 ]

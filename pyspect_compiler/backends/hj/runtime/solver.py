@@ -47,7 +47,7 @@ def within_box(ctx, constraint):
     """
     grid, zs = ctx.grid, ctx.mesh()
     walls = [(jnp.abs(zs[i] - (grid.lo[i] + grid.hi[i]) / 2) - (grid.hi[i] - grid.lo[i]) / 2)
-             * grid.wall_slope(i) for i in range(grid.ndim) if not grid.periodic[i]]
+             * grid.wall_slope(i) for i in range(grid.ndim) if grid.walled(i)]
     if not walls:
         return constraint
     return intersect(ctx, constraint, ctx.cast(reduce(jnp.maximum, walls)))
@@ -148,7 +148,8 @@ def _progress_reporter(ctx):
         return None
     total = len(ctx.times) - 1
     stages = int(ctx.integrator[-1])
-    if ctx.grid.size * ctx.substeps * total * stages < PROGRESS_MIN_UPDATES:
+    substeps = getattr(ctx, "host_substeps", ctx.substeps)  # traced when params are lifted
+    if ctx.grid.size * substeps * total * stages < PROGRESS_MIN_UPDATES:
         return None
     solve = ctx.count_solve()
     # intervals run from the last (i = total - 1) to the first (i = 0)

@@ -6,9 +6,10 @@
     result = rt.realize(ctx, lambda ctx: {"safe": rt.always_d(ctx, p)})
 """
 
+from ...params import param_values
 from .context import HZContext, Tube
 from .policy import HZController, controller
-from .result import HZResult, realize
+from .result import HZResult, kept, realize, restore
 from .sets import box, complement, empty, halfspace, intersect, union, universe
 from .temporal import always_d, always_until_d, pre, until_d
 from .window import always_for, pre_for, until_for
@@ -16,8 +17,8 @@ from .zonotope import HybridZonotope
 
 __all__ = ["HZContext", "HZController", "HZResult", "HybridZonotope", "Tube", "always_d",
            "always_for", "always_until_d", "box", "complement", "controller", "empty",
-           "halfspace", "intersect", "is_lead", "pre", "pre_for", "realize", "union", "universe",
-           "until_d", "until_for"]
+           "halfspace", "intersect", "is_lead", "kept", "param_values", "pre", "pre_for",
+           "realize", "restore", "union", "universe", "until_d", "until_for"]
 
 
 def is_lead() -> bool:
