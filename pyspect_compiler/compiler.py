@@ -21,8 +21,8 @@ from .diagnostics import CompileError
 from .frontend import parse
 from .frontend.ast import SpecFile
 from .frontend.overrides import apply_overrides, backend_options
-from .frontend.windows import check_windows
 from .frontend.params import Decisions
+from .frontend.windows import check_windows
 from .ir.build import build_program
 from .ir.checker import Verdict, check
 from .ir.core import Program, Value
