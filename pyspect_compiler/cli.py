@@ -10,7 +10,9 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import signal
 import sys
+import threading
 
 from .diagnostics import CompileError
 
@@ -28,8 +30,19 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def exit_on_sigterm() -> None:
+    """SIGTERM as SystemExit, so that an interrupted write removes its temporary file
+    (outputs.write_atomic) and the previous output stays as it was."""
+    def stop(signum: int, frame: object) -> None:
+        raise SystemExit(128 + signum)
+
+    signal.signal(signal.SIGTERM, stop)
+
+
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
+    if threading.current_thread() is threading.main_thread():
+        exit_on_sigterm()
     try:
         return int(args.func(args) or 0)
     except CompileError as err:

@@ -17,6 +17,7 @@ import numpy as np
 from .backends.result import GridPlane, Plane, Polygons, SetResult
 from .diagnostics import CompileError, Span
 from .frontend.ast import SpecFile
+from .outputs import save_figure
 
 COLORS = {"hj": "tab:green", "hz": "tab:blue"}  # by backend name; others orange
 OBSTACLE = "tab:red"  # props drawn with --show, as D in the paper's Fig. 5
@@ -124,7 +125,7 @@ def plot_results(results: Mapping[str, Mapping[str, SetResult]], spec_file: Spec
     handles = [plt.Rectangle((0, 0), 1, 1, color=color_of(b), alpha=0.45) for b in results]
     fig.legend(handles, list(results), loc="upper right")
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
+    save_figure(fig, path, dpi=110)
     plt.close(fig)
     return path
 
@@ -147,7 +148,7 @@ def plot_tube_3d(result: SetResult, spec_file: SpecFile, path: str,
     ax.set_zlabel("t")
     ax.set_zlim(0, float(spec_file.horizon))
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
+    save_figure(fig, path, dpi=110)
     plt.close(fig)
     return path
 

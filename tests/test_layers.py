@@ -10,6 +10,7 @@ PACKAGE = Path(__file__).resolve().parents[1] / "pyspect_compiler"
 # the first part of a module's name below pyspect_compiler -> its layer
 LAYERS = {
     "diagnostics": 0, "utils": 0, "options": 0,  # options: the schema, below the front end
+    "outputs": 0,  # atomic writes and output path checks
     "frontend": 1,
     "ir": 2, "dynamics": 2,  # dynamics reads the AST; ir and dynamics never import each other
     "passes": 3,

@@ -19,7 +19,7 @@ from ..backends.execute import run_compiled
 from ..backends.result import GridView, SetResult
 from ..diagnostics import CompileError
 from ..options import BACKENDS
-from .run import add_common, compile_for, report, requested, timings
+from .run import add_common, check_before_solving, compile_for, report, requested, timings
 
 SAMPLE = 2000  # grid points tested by LP when the system is not 2-D
 
@@ -72,6 +72,7 @@ def run(args: argparse.Namespace) -> int:
     for backend in _backends(args.backends):
         compiled, compile_s = compile_for(args, backend)
         requested(compiled, args)  # the one spec must exist
+        check_before_solving(compiled, args, [name])
         result = realized = None
         if compiled.verdicts[name].accepted:
             realized = run_compiled(compiled, [name])

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import argparse
-import pathlib
 import sys
 
 from ..backends.execute import emit
@@ -11,6 +10,7 @@ from ..compiler import compile_spec
 from ..diagnostics import CompileError
 from ..frontend.overrides import load_spec
 from ..options import BACKENDS
+from ..outputs import check_output, write_text
 from .common import add_spec_args
 
 
@@ -44,13 +44,15 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    if args.output:
+        check_output(args.output, "-o", source=args.file)
     spec_file = load_spec(args.file, args.overrides)
     compiled = compile_spec(spec_file, args.backend, allow_over=args.allow_over)
     source = emit(compiled, args.spec)
     if args.policy:
         source += policy_code(compiled, args.spec)
     if args.output:
-        pathlib.Path(args.output).write_text(source)
+        write_text(args.output, source, "-o")
         print(f"wrote {args.output}", file=sys.stderr)
     else:
         sys.stdout.write(source)

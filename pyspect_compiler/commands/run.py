@@ -13,6 +13,7 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import json
+import math
 import pathlib
 import resource
 import sys
@@ -28,6 +29,7 @@ from ..diagnostics import CompileError, Span
 from ..frontend.ast import PropRef, SpecDecl, SpecFile
 from ..frontend.overrides import backend_options, load_spec
 from ..options import BACKENDS, SCHEMA
+from ..outputs import check_output, npz_path
 from .common import add_spec_args
 
 
@@ -71,21 +73,53 @@ def plot_times_arg(text: str) -> list[float]:
 
 
 def parse_state(text: str, names: tuple[str, ...], flag: str = "--at") -> dict[str, float]:
-    """`x=0,v=2` -> {"x": 0.0, "v": 2.0}; every name must be given, each once."""
-    span = Span(f"<{flag}>", 1, 1, 1, len(text) + 1, source=text)
+    """`x=0,v=2` -> {"x": 0.0, "v": 2.0}; every name given once, each a finite number."""
+    hint = f"write NAME=NUMBER for each of {', '.join(names)}"
     out: dict[str, float] = {}
+    col = 1
     for part in text.split(","):
+        span = Span(f"<{flag}>", 1, col, 1, col + max(1, len(part)), source=text)
+        col += len(part) + 1
         key, eq, value = part.partition("=")
         key = key.strip()
         try:
             number = float(value)
         except ValueError:
             number = None
-        if not eq or key not in names or number is None or key in out:
-            raise CompileError(f"bad {flag} entry {part.strip()!r}", span,
-                               hint=f"write NAME=NUMBER for each of {', '.join(names)}")
+        if not eq or number is None:
+            raise CompileError(f"bad {flag} entry {short(part.strip())!r}", span, hint=hint)
+        if key not in names:
+            raise CompileError(f"{flag}: no state named {short(key)!r}", span, hint=hint)
+        if key in out:
+            raise CompileError(f"{flag}: state {key!r} is given twice", span, hint=hint)
+        if not math.isfinite(number):
+            raise CompileError(f"{flag}: {key} = {short(value.strip())} is not a finite number",
+                               span, hint=hint)
         out[key] = number
+    missing = [n for n in names if n not in out]
+    if missing:
+        raise CompileError(f"{flag} misses {', '.join(missing)}",
+                           Span(f"<{flag}>", 1, 1, 1, len(text) + 1, source=text), hint=hint)
     return out
+
+
+def short(text: str, limit: int = 40) -> str:
+    """Long user text abbreviated for a message."""
+    return text if len(text) <= limit else f"{text[:limit - 12]}...{text[-8:]}"
+
+
+def check_before_solving(compiled: Compiled, args: argparse.Namespace,
+                         names: list[str]) -> None:
+    """Every output path and the `--at` state, checked before anything is solved."""
+    if getattr(args, "at", None):
+        parse_state(args.at, tuple(s.name for s in compiled.spec_file.system.states))
+    several = len(names) > 1
+    if getattr(args, "save", None):
+        check_output(args.save, "--save", args.file)  # a directory, the source file
+        for name in names:
+            check_output(npz_path(save_path(args.save, name, several)), "--save", args.file)
+    if getattr(args, "plot", None):
+        check_output(args.plot, "--plot", args.file)
 
 
 def compile_for(args: argparse.Namespace, backend: str) -> tuple[Compiled, float]:
@@ -214,6 +248,7 @@ def run(args: argparse.Namespace) -> int:
     names = requested(compiled, args)
     accepted = [n for n in names if compiled.verdicts[n].accepted]
     shown = [b.name for b in compiled.ir.blocks if b.name.startswith(SHOW)]
+    check_before_solving(compiled, args, accepted)
     if args.cache and accepted:
         realized = run_cached(args, accepted)
     else:

@@ -12,7 +12,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import pathlib
 import sys
 from typing import Any
 
@@ -20,6 +19,7 @@ import numpy as np
 
 from ..diagnostics import CompileError, Span
 from ..options import BACKENDS
+from ..outputs import check_output, npz_path
 from ..synthesis import DISTURBANCES, Simulation, realize_policy, sample_inside, simulate
 from .common import add_spec_args
 from .run import compile_for, parse_state, requested, save_path
@@ -64,12 +64,14 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 def run(args: argparse.Namespace) -> int:
     compiled, _ = compile_for(args, args.backend)
     names = requested(compiled, args)
-    for flag, path in (("--save", args.save), ("--plot", args.plot)):
-        if path and not pathlib.Path(path).resolve().parent.is_dir():
-            raise CompileError(f"{flag} {path}: no such directory", None,
-                               hint="create the directory first, or write elsewhere")
     if args.start is not None:  # a bad state is an error before anything is solved
         full_state(args.start, tuple(s.name for s in compiled.spec_file.system.states), "--from")
+    for flag, base in (("--save", args.save), ("--plot", args.plot)):
+        if base:
+            check_output(base, flag, args.file)
+        for name in names if base else ():
+            path = save_path(base, name, len(names) > 1)
+            check_output(npz_path(path) if flag == "--save" else path, flag, args.file)
     status = 0
     for name in names:
         verdict = compiled.verdicts[name]

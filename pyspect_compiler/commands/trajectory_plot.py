@@ -15,6 +15,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from ..frontend import ast as A
+from ..outputs import save_figure
 from ..plot import _draw, _matplotlib, color_of, parse_slice
 from ..synthesis import Simulation
 
@@ -74,7 +75,7 @@ def plot_simulation(sim: Simulation, spec_file: A.SpecFile, root_result, backend
     ax.set_title(f"{title}\n{int(sim.satisfied.sum())} satisfied, {failed} failed "
                  "(monitor)", fontsize=9)
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
+    save_figure(fig, path, dpi=110)
     plt.close(fig)
     return path
 

@@ -22,6 +22,7 @@ from typing import Any
 
 import numpy as np
 
+from ..outputs import save_npz
 from .modes import decide, resolve, rest_input, worst_disturbance
 from .policy import Policy
 
@@ -91,7 +92,7 @@ class Simulation:
                   "state_names": np.array(self.state_names)}
         if self.margin is not None:
             arrays.update(value0=self.value0, margin=self.margin)
-        np.savez(path, **arrays)
+        save_npz(path, arrays)
 
 
 def sample_inside(policy: Policy, count: int, seed: int = 0, t: float = 0.0,

@@ -12,6 +12,7 @@ from typing import Any, ClassVar
 
 import numpy as np
 
+from ....outputs import save_npz
 from ...policy import HasPolicy
 from ...result import GridPlane, GridView, Report
 from .grid import Grid
@@ -128,7 +129,7 @@ class HJResult(HasPolicy):
         arrays["times"] = self.times
         if self.tube is not None:
             arrays["tube"] = self.tube
-        np.savez(path, **arrays)
+        save_npz(path, arrays)
 
     def _point(self, state) -> list[float]:
         names = self.grid.names

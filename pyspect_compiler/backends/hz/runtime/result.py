@@ -9,6 +9,7 @@ from collections.abc import Callable, Mapping, Sequence
 
 import numpy as np
 
+from ....outputs import save_npz
 from ...policy import HasPolicy
 from ...result import Polygons, Report
 from .context import HZContext, Tube, Value
@@ -95,7 +96,7 @@ class HZResult(HasPolicy):
         return np.arange(self.ctx.steps + 1) * float(self.ctx.system.dt)
 
     def save(self, path: str) -> None:
-        np.savez(path, **self.set.dense())
+        save_npz(path, self.set.dense())
 
 
 def _reduced(ctx: HZContext, Z: HybridZonotope) -> HybridZonotope:
