@@ -16,7 +16,7 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
-from .backends.base import get_backend, typing_context
+from .backends.base import get_backend, program_problem, typing_context
 from .diagnostics import CompileError
 from .frontend import parse
 from .frontend.ast import SpecFile
@@ -44,6 +44,10 @@ class Compiled:
     verdicts: Mapping[str, Verdict] = field(default_factory=dict)
     allow_over: bool = False
     guards: tuple[tuple[str, bool], ...] = ()  # param comparisons it relied on (frontend/params)
+    # why nothing of this file can be realized (no system or horizon, options that do not
+    # fit the horizon: backends.base.program_problem): every verdict carries it; commands
+    # raise it once
+    problem: CompileError | None = None
     # the loaded program and its context per run() request: a second run() reuses them
     kept: dict = field(default_factory=dict, compare=False, repr=False)
 
@@ -151,14 +155,17 @@ def compile_spec(source: str | SpecFile, backend: str = "hj", spec: str | None =
         realized = run_pipeline(lowered, rewrites, verify_each) if rewrites else lowered
         checked, verdicts = check(realized, typing_context(impl, opts, spec_file.system),
                                   allow_over)
-    problem = impl.system_problem(spec_file.system)
-    if problem is not None:
-        error = CompileError(problem.message, problem.span, hint=problem.hint)
-        verdicts = {n: v if _unrepresentable(checked, n, v, impl) else
-                    Verdict(n, v.root, False, error) for n, v in verdicts.items()}
+    unfit = program_problem(spec_file, backend, opts)
+    problem = impl.system_problem(spec_file.system) or unfit
+    error = None if problem is None else CompileError(problem.message, problem.span,
+                                                      hint=problem.hint)
+    if error is not None:
+        verdicts = {n: v if problem is not unfit and _unrepresentable(checked, n, v, impl)
+                    else Verdict(n, v.root, False, error) for n, v in verdicts.items()}
     stages = {"parsed": parsed, "lowered": lowered, "checked": checked}
     guards = tuple(dict.fromkeys(spec_file.guards + decided.guards))
-    return Compiled(spec_file, backend, opts, logic, stages, verdicts, allow_over, guards)
+    return Compiled(spec_file, backend, opts, logic, stages, verdicts, allow_over, guards,
+                    problem=error if problem is unfit else None)
 
 
 def _unrepresentable(program: Program, spec: str, verdict: Verdict, impl: Any) -> bool:

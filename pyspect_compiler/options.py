@@ -11,6 +11,7 @@ front end's `Option`).
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import Protocol
 
@@ -36,9 +37,13 @@ class OptionSpec:
     minimum: float | None = None
     doc: str = ""
     static: bool = False  # it changes how static sets are represented too, not only solves
+    maximum: float | None = None  # inclusive
+    step_of_horizon: bool = False  # a time step: it must divide the horizon, MAX_STEPS at most
 
 
 DEFAULT_GRID_POINTS = 41
+MAX_STEPS = 5000  # time steps a step option may make of the horizon (hz set sizes grow per step)
+MAX_TIME_SAMPLES = 100_000  # stored samples of an hj tube
 
 SCHEMA: dict[str, dict[str, OptionSpec]] = {
     "hj": {
@@ -49,8 +54,10 @@ SCHEMA: dict[str, dict[str, OptionSpec]] = {
         "integrator": OptionSpec("choice", "rk3", ("rk1", "rk2", "rk3"),
                                  doc="TVD Runge-Kutta order in time"),
         "time_samples": OptionSpec("int", 41, minimum=2, static=True,
+                                   maximum=MAX_TIME_SAMPLES,
                                    doc="samples of a tube over the horizon"),
-        "cfl": OptionSpec("float", 0.75, minimum=0.0, doc="CFL number of the time step"),
+        "cfl": OptionSpec("float", 0.75, minimum=0.0, maximum=1.0,
+                          doc="CFL number of the time step (0 < cfl <= 1)"),
         "dtype": OptionSpec("choice", "float32", ("float32", "float64"), static=True,
                             doc="array precision"),
         "devices": OptionSpec("devices", 1, minimum=1,
@@ -60,7 +67,9 @@ SCHEMA: dict[str, dict[str, OptionSpec]] = {
                                 "(default: the largest non-periodic one)"),
     },
     "hz": {
-        "dt": OptionSpec("float", 0.5, minimum=0.0, doc="time step of the discretization (s)"),
+        "dt": OptionSpec("float", 0.5, minimum=0.0, step_of_horizon=True,
+                         doc=f"time step of the discretization (s); it divides the horizon "
+                             f"into at most {MAX_STEPS} steps"),
         "tubes": OptionSpec("bool", True, doc="compute temporal operators as tubes"),
         "reduction": OptionSpec("choice", "exact", ("exact", "none", "under"),
                                 doc="generator/constraint reduction"),
@@ -109,12 +118,15 @@ def normalize(spec: OptionSpec, option: Option, n_states: int | None,
             raise type_error(option, f"{where} needs at least {spec.minimum:g} points per state")
         return tuple(int(v) for v in items)
     if spec.kind == "int":
-        if not is_int(value) or value < spec.minimum:
-            raise type_error(option, f"{where} needs an integer >= {spec.minimum:g}")
+        if not is_int(value) or value < spec.minimum or above(spec, value):
+            raise type_error(option, f"{where} needs an integer >= {spec.minimum:g}"
+                                     + bound_text(spec))
         return int(value)
     if spec.kind == "float":
-        if not is_number(value) or value <= spec.minimum:
-            raise type_error(option, f"{where} needs a number > {spec.minimum:g}")
+        if (not is_number(value) or not math.isfinite(value) or value <= spec.minimum
+                or above(spec, value)):
+            raise type_error(option, f"{where} needs a number > {spec.minimum:g}"
+                                     + bound_text(spec))
         return float(value)
     if spec.kind == "bool":
         if not isinstance(value, bool):
@@ -142,6 +154,36 @@ def normalize_states(option: Option, states: tuple[str, ...] | None) -> tuple[st
         raise type_error(option, f"option '{option.key}': no state named {items[0]!r}",
                          "states: " + ", ".join(states))
     return items
+
+
+def above(spec: OptionSpec, value: float) -> bool:
+    return spec.maximum is not None and value > spec.maximum
+
+
+def bound_text(spec: OptionSpec) -> str:
+    return "" if spec.maximum is None else f" and <= {spec.maximum:g}"
+
+
+def horizon_problem(backend: str, options: dict[str, OptionValue], horizon: float,
+                    continuous: bool, span: Span) -> CompileError | None:
+    """Why the options cannot cover `horizon`: a step option (hz dt; 1 on a discrete
+    system) must divide it into a whole number of steps, at most MAX_STEPS."""
+    for key, spec in SCHEMA[backend].items():
+        if not spec.step_of_horizon:
+            continue
+        dt = float(options[key]) if continuous else 1.0
+        where = f"{backend}.{key} = {dt:g}" if continuous else "a discrete system's step"
+        n = horizon / dt
+        if n > MAX_STEPS:
+            return CompileError(f"the horizon {horizon:g} makes {n:.3g} steps of {where}, "
+                                f"more than the {MAX_STEPS} allowed", span,
+                                hint=f"choose a larger {key} (at least {horizon / MAX_STEPS:g})")
+        if round(n) < 1 or abs(round(n) * dt - horizon) > 1e-9 * max(1.0, horizon):
+            return CompileError(f"the horizon {horizon:g} is not a whole number of steps of "
+                                f"{where}", span,
+                                hint=f"choose a {key} that divides the horizon, "
+                                     f"e.g. --set {backend}.{key}={example(key)}")
+    return None
 
 
 def is_int(value: object) -> bool:

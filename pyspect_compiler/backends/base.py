@@ -18,14 +18,15 @@ from dataclasses import dataclass, field
 from typing import Any, Protocol
 
 from ..diagnostics import CompileError, Span
-from ..frontend.ast import System
+from ..frontend.ast import SpecFile, System
 from ..ir.approx import Approx
 from ..ir.ops import OPS
 from ..ir.typing import Direction, TypingContext, Unsupported
-from ..options import BACKENDS, check_backend_name
+from ..options import BACKENDS, check_backend_name, horizon_problem
 
 __all__ = ["BACKEND_NAMES", "Backend", "Direction", "Realization", "Registry", "SystemProblem",
-           "Unsupported", "get_backend", "problem_of", "realize", "typing_context"]
+           "Unsupported", "get_backend", "problem_of", "program_problem", "realize",
+           "typing_context"]
 
 BACKEND_NAMES = BACKENDS  # the option schema names the backends
 
@@ -136,6 +137,22 @@ class Backend(Protocol):
     def preflight(self, compiled: Any, specs: Sequence[str]) -> Any:
         """Before the program allocates: what it will need (hj: a MemoryEstimate per
         device, backends/resources.py), or None; CompileError if it cannot run here."""
+
+
+def program_problem(spec_file: SpecFile, backend: str,
+                    options: Mapping[str, Any]) -> SystemProblem | None:
+    """What keeps a file from being realized on `backend` whatever its specs say: no system,
+    no horizon, or options that do not fit the horizon (options.horizon_problem). One check,
+    so `check --backend` accepts exactly what `run` runs."""
+    if spec_file.system is None:
+        return SystemProblem("a program needs a system block", spec_file.span,
+                             "declare `system NAME { state ...; x' = ...; }`")
+    if spec_file.horizon is None:
+        return SystemProblem("a program needs a horizon", spec_file.span,
+                             "add `horizon T;` (seconds, or steps for a discrete system)")
+    error = horizon_problem(backend, dict(options), float(spec_file.horizon),
+                            spec_file.system.time == "continuous", spec_file.horizon_span)
+    return None if error is None else SystemProblem(error.message, error.span, error.hint)
 
 
 def get_backend(name: str) -> Backend:
