@@ -53,7 +53,7 @@ def backend_check(spec_file: SpecFile, args: argparse.Namespace) -> int:
     `spec_file` comes with the --set overrides applied.
     """
     compiled = compile_spec(spec_file, args.backend, allow_over=args.allow_over)
-    if compiled.problem is not None:  # the same refusal as `run`, once for the file
+    if getattr(compiled, "problem", None) is not None:  # as `run` refuses it, once a file
         raise compiled.problem
     if getattr(args, "json", False):
         print(json.dumps([_verdict_json(compiled, v) for v in compiled.verdicts.values()],

@@ -128,7 +128,7 @@ def compile_for(args: argparse.Namespace, backend: str) -> tuple[Compiled, float
     spec_file = with_shown_props(load_spec(args.file, args.overrides),
                                  getattr(args, "show", None))
     compiled = compile_spec(spec_file, backend, allow_over=args.allow_over)
-    if compiled.problem is not None:  # nothing of the file can run: one error, not one a spec
+    if getattr(compiled, "problem", None) is not None:  # nothing can run: one error
         raise compiled.problem
     return compiled, time.perf_counter() - start
 
