@@ -163,7 +163,7 @@ def test_bad_at_is_a_diagnostic_not_a_traceback(capsys):
     code = main(["run", DI, "--backend", "hz", "--spec", "safe", "--at", "x=0,w=1"])
     err = capsys.readouterr().err
     assert code == 2
-    assert err.splitlines()[0] == "<--at>:1:1: error: bad --at entry 'w=1'"
+    assert err.splitlines()[0] == "<--at>:1:5: error: --at: no state named 'w'"
     assert err.splitlines()[-1] == "hint: write NAME=NUMBER for each of x, v"
 
 

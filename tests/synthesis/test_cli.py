@@ -52,10 +52,11 @@ def test_simulate_from_outside_says_so_and_fails(capsys):
 @pytest.mark.parametrize("argv, message", [
     (["--samples", "0"], "expected a positive whole number, got '0'"),
     (["--from", "x=0"], "--from misses v"),
-    (["--from", "x=0,w=1"], "bad --from entry 'w=1'"),
+    (["--from", "x=0,w=1"], "--from: no state named 'w'"),
     (["--from", "x=0,v=0", "--samples", "3"], "not allowed with argument"),
     (["--samples", "3", "--disturbance", "strong"], "invalid choice: 'strong'"),
-    (["--samples", "3", "--save", "/no/such/dir/t.npz"], "--save /no/such/dir/t.npz: no such"),
+    (["--samples", "3", "--save", "/no/such/dir/t.npz"],
+     "--save: cannot write '/no/such/dir/t.npz'"),
 ])
 def test_simulate_bad_flags(capsys, argv, message):
     with pytest.raises(SystemExit) as exit_info:
