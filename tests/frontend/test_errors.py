@@ -12,6 +12,7 @@ import pyspect_compiler
 from pyspect_compiler import CompileError, parse
 from pyspect_compiler.frontend import parse_file
 from pyspect_compiler.frontend.overrides import apply_overrides, split_params
+from pyspect_compiler.options import horizon_problem
 
 SYS = ("system s { state x in [0, 1]; state y in [0, 1]; input u in [0, 1];"
        " disturbance d in [0, 1]; x' = u; y' = x; }\n")
@@ -154,7 +155,9 @@ def outside_parse_messages(tmp_path: Path) -> list[str]:
                 lambda: spec_file.spec("nope"),
                 lambda: split_params(["param.a=fast"]), lambda: split_params(["param.1a=2"]),
                 lambda: parse(SYS, params={"a_max": 2.0})]
-    return [pytest.raises(CompileError, attempt).value.message for attempt in attempts]
+    steps = [horizon_problem("hz", {"dt": dt}, 40.0, True, spec_file.span).message
+             for dt in (100.0, 1e-9)]  # returned (compile_spec puts it in the verdicts)
+    return [pytest.raises(CompileError, attempt).value.message for attempt in attempts] + steps
 
 
 # Lark's last resort, for an UnexpectedInput that is neither a token nor the end of the
