@@ -179,8 +179,8 @@ def horizon_problem(backend: str, options: dict[str, OptionValue], horizon: floa
                                 f"more than the {MAX_STEPS} allowed", span,
                                 hint=f"choose a larger {key} (at least {horizon / MAX_STEPS:g})")
         if round(n) < 1 or abs(round(n) * dt - horizon) > 1e-9 * max(1.0, horizon):
-            return CompileError(f"the horizon {horizon:g} is not a whole number of steps of "
-                                f"{where}", span,
+            return CompileError(f"the horizon {horizon:g} is not a whole number of {backend} "
+                                f"steps of {key if continuous else 'one'} = {dt:g}", span,
                                 hint=f"choose a {key} that divides the horizon, "
                                      f"e.g. --set {backend}.{key}={example(key)}")
     return None
