@@ -21,6 +21,7 @@ import json
 from ..diagnostics import CompileError
 from ..frontend import ast
 from ..frontend.fold import Scope, fold
+from ..frontend.params import mentions_param, number_source
 from ..frontend.printer import format_expr
 from ..frontend.syntax import parse_ast
 from .affine import Affine, Chain, affine_of
@@ -85,6 +86,8 @@ def as_expr(term: Affine | Expr) -> Expr:
 def difference(left: Affine | Expr, right: Affine | Expr) -> Expr:
     """left - right as an expression, without `- 0`."""
     if isinstance(right, Affine) and not right.coeffs:
+        if mentions_param(right.const):  # keep the param's value whole (no abs, no sign test)
+            return ast.BinOp("-", as_expr(left), ast.Num(right.const))
         if right.const == 0:
             return as_expr(left)
         op = "-" if right.const > 0 else "+"
@@ -170,7 +173,18 @@ def expr_tree(expr: Expr) -> object:
 
 
 def expr_python(expr: Expr) -> str:
-    return repr(expr_tree(expr))
+    """`expr_tree` as Python source; a number computed from params is its source over P, so
+    a generated program takes the param as an argument (frontend/params.py)."""
+    if isinstance(expr, ast.Num):
+        return number_source(expr.value) if mentions_param(expr.value) else repr(
+            float(expr.value))
+    if isinstance(expr, ast.Var):
+        return repr(expr.name)
+    if isinstance(expr, ast.Neg):
+        return f"('neg', {expr_python(expr.operand)})"
+    if isinstance(expr, ast.BinOp):
+        return f"({expr.op!r}, {expr_python(expr.left)}, {expr_python(expr.right)})"
+    return f"({expr.func!r}, {', '.join(expr_python(a) for a in expr.args)})"
 
 
 def expr_json(expr: Expr) -> str:

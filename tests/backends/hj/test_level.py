@@ -89,3 +89,15 @@ def test_a_disk_moving_past_standing_states_removes_what_it_sweeps():
     clear = np.abs(distance - 1.0) > 0.2
     np.testing.assert_array_equal((result.values <= 0)[clear], (distance > 1.0)[clear])
     assert not result.contains({"x": 1.0, "v": 0.0})  # covered at t = 0.25 only
+
+
+def test_a_param_in_a_nonlinear_predicate_is_an_argument_of_the_program(capsys, tmp_path):
+    from pyspect_compiler.cli import main
+
+    path = tmp_path / "p.spec"
+    path.write_text("param r = 2;\n" + PLANE.format(
+        body="prop disk = x^2 + v^2 <= r*r;\nspec safe = G !disk;", horizon=0.5, n=21,
+        accuracy="first"))
+    assert main(["emit", str(path), "--backend", "hj"]) == 0
+    line = next(ln for ln in capsys.readouterr().out.splitlines() if "rt.level" in ln)
+    assert "('-', (P['r'] * P['r']), ('+', ('^', 'x', 2.0), ('^', 'v', 2.0)))" in line

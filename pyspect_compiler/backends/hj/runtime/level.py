@@ -52,10 +52,10 @@ POINT = {
 
 
 def _point(expr, zs, t):
-    if isinstance(expr, float):
-        return expr
     if isinstance(expr, str):
         return t if expr == "t" else zs[expr]
+    if not isinstance(expr, tuple):  # a number (a param's value may be traced)
+        return expr
     return POINT[expr[0]](*(_point(e, zs, t) for e in expr[1:]))
 
 
@@ -64,10 +64,10 @@ def _point(expr, zs, t):
 
 def _interval(expr, zs, span, far):
     """(lo, hi) of the expression with t in span and every state at its grid point."""
-    if isinstance(expr, float):
-        return expr, expr
     if isinstance(expr, str):
         return span if expr == "t" else (zs[expr], zs[expr])
+    if not isinstance(expr, tuple):  # a number
+        return expr, expr
     op, args = expr[0], [_interval(e, zs, span, far) for e in expr[1:]]
     if op == "^":
         return _power(args[0], expr[2], far)
@@ -106,7 +106,7 @@ def _hull(values):
 def _power(a, exponent, far):
     """A constant exponent: monotone pieces (an even power has its minimum at 0)."""
     if not isinstance(exponent, float):
-        return -far, far  # a base raised to a variable exponent: nothing is assumed
+        return -far, far  # a variable (or traced param) exponent: nothing is assumed
     lo, hi = a[0] ** exponent, a[1] ** exponent
     if exponent < 0:  # a pole at 0
         straddles = (a[0] <= 0) & (a[1] >= 0)
