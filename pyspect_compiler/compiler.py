@@ -16,6 +16,7 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
+from .arguments import check_compile_args, check_stage, spec_names
 from .backends.base import get_backend, program_problem, typing_context
 from .diagnostics import CompileError
 from .frontend import parse
@@ -57,7 +58,7 @@ class Compiled:
 
     def text(self, stage: str = "checked", hashes: bool = False) -> str:
         """The IR at `stage`; `hashes` ends each instruction with its content hash."""
-        program = self.stages[stage]
+        program = self.stages[check_stage(stage, tuple(self.stages))]
         return format_program(program, value_hashes(program, self.hash_context)
                               if hashes else None)
 
@@ -87,6 +88,7 @@ class Compiled:
         it, so one spec runs on both: `compiled.run(backend="hz")`. A rejected
         spec raises its CompileError.
         """
+        specs = spec_names(specs)
         if backend is not None and backend != self.backend:
             names = [b.name for b in self.ir.blocks]
             only = names[0] if len(names) == 1 else None
@@ -141,6 +143,7 @@ def compile_spec(source: str | SpecFile, backend: str = "hj", spec: str | None =
     `options` override the spec's backend block (e.g. {"tubes": False});
     `passes` replaces the default pipeline; `spec` compiles one spec only.
     """
+    check_compile_args(source, backend, spec, options, allow_over, passes, verify_each)
     spec_file = source if isinstance(source, SpecFile) else parse(source)
     if options:
         spec_file = apply_overrides(spec_file, [f"{backend}.{k}={_option_text(v)}"

@@ -15,7 +15,7 @@ LAYERS = {
     "ir": 2, "dynamics": 2,  # dynamics reads the AST; ir and dynamics never import each other
     "passes": 3,
     "backends": 4, "synthesis": 4, "monitor": 4,
-    "compiler": 5, "__init__": 5, "plot": 5, "workspace": 5, "cache": 5,
+    "compiler": 5, "arguments": 5, "__init__": 5, "plot": 5, "workspace": 5, "cache": 5,
     "commands": 6, "cli": 6, "__main__": 6,
     "grammars": 0,
 }

@@ -31,7 +31,15 @@ def read_spec(path: str | os.PathLike) -> str:
 
 
 def names_a_file(text: str) -> bool:
-    return "\n" not in text and len(text) < 4096 and os.path.isfile(text)
+    """A str is a path when it names a file, or when it has one line that ends in `.spec`
+    or looks like a path and holds nothing spec text needs (`;`, `=`, `{`): a mistyped
+    path is then a clear "cannot read", not a syntax error at its first character."""
+    if "\n" in text or len(text) >= 4096:
+        return False
+    if os.path.isfile(text) or text.strip().endswith(".spec"):
+        return True
+    looks_like_path = os.sep in text or os.path.splitext(text)[1] != ""
+    return looks_like_path and not any(c in text for c in ";={")
 
 
 def parse(text_or_path: str | os.PathLike, filename: str | None = None,
@@ -72,6 +80,26 @@ def guard_depth(run, filename: str, text: str):
                            hint="split it into several props") from None
 
 
+def check_formula_args(text: object, props: object, system: object, logic: object) -> None:
+    """parse_formula's arguments, each a TypeError or CompileError naming it."""
+    if not isinstance(text, str):
+        raise TypeError(f"parse_formula: text must be a str, not {type(text).__name__}")
+    if props is not None:
+        if not isinstance(props, Mapping):
+            raise TypeError(f"parse_formula: props must map names to prop text or formulas,"
+                            f" e.g. {{'p': 'x in [0, 1]'}}, not {type(props).__name__}")
+        for name, body in props.items():
+            if not isinstance(name, str) or not isinstance(body, str | ast.Formula):
+                raise TypeError(f"parse_formula: props[{name!r}] must be prop text (str) or a"
+                                f" formula, not {type(body).__name__}")
+    if system is not None and not isinstance(system, ast.System):
+        raise TypeError(f"parse_formula: system must be a System (parse(...).system) or None,"
+                        f" not {type(system).__name__}")
+    if logic is not None and logic not in ast.LOGICS:
+        raise CompileError(f"unknown logic {logic!r}", None,
+                           hint="valid logics: " + ", ".join(ast.LOGICS))
+
+
 def parse_formula(text: str, props: Mapping[str, str | ast.Formula] | None = None,
                   system: ast.System | None = None, logic: str | None = None,
                   filename: str = "<formula>") -> ast.Formula:
@@ -80,6 +108,7 @@ def parse_formula(text: str, props: Mapping[str, str | ast.Formula] | None = Non
     Prop references stay `PropRef`s; each prop body is checked (a static set over the
     system's states, no cycles), so that a caller can pair the formula with its props.
     """
+    check_formula_args(text, props, system, logic)
     props = dict(props or {})
     kinds = {name: "prop" for name in props}
     if system is not None:
