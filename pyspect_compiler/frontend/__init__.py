@@ -30,23 +30,24 @@ def read_spec(path: str | os.PathLike) -> str:
                            hint="check the file name") from None
 
 
-def names_a_file(text: str) -> bool:
+def names_a_file(text: str, named: bool = False) -> bool:
     """A str is a path when it names a file, or when it has one line that ends in `.spec`
-    or looks like a path and holds nothing spec text needs (`;`, `=`, `{`): a mistyped
-    path is then a clear "cannot read", not a syntax error at its first character."""
+    or (with no file name given for text) looks like a path, `dir/name.ext`, and holds
+    nothing spec text needs (`;`, `=`, `{`, spaces): a mistyped path is then a clear
+    "cannot read", not a syntax error at its first character."""
     if "\n" in text or len(text) >= 4096:
         return False
     if os.path.isfile(text) or text.strip().endswith(".spec"):
         return True
-    looks_like_path = os.sep in text or os.path.splitext(text)[1] != ""
-    return looks_like_path and not any(c in text for c in ";={")
+    looks_like_path = os.sep in text and os.path.splitext(text)[1] != ""
+    return not named and looks_like_path and not any(c in text for c in ";={ ")
 
 
 def parse(text_or_path: str | os.PathLike, filename: str | None = None,
           params: Mapping[str, float] | None = None) -> ast.SpecFile:
     """The resolved SpecFile of spec text, or of the file it names; `params` gives
     declared `param`s other values."""
-    if isinstance(text_or_path, os.PathLike) or names_a_file(text_or_path):
+    if isinstance(text_or_path, os.PathLike) or names_a_file(text_or_path, filename is not None):
         path = os.fspath(text_or_path)
         return parse_text(read_spec(path), filename or path, params)
     return parse_text(text_or_path, filename or "<string>", params)
