@@ -16,7 +16,8 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
-from .backends.base import get_backend, typing_context
+from .arguments import check_compile_args, check_stage, spec_names
+from .backends.base import get_backend, program_problem, typing_context
 from .diagnostics import CompileError
 from .frontend import parse
 from .frontend.ast import SpecFile
@@ -46,6 +47,10 @@ class Compiled:
     allow_over: bool = False
     warnings: tuple[CompileError, ...] = ()  # e.g. a window clipped at the horizon
     guards: tuple[tuple[str, bool], ...] = ()  # param comparisons it relied on (frontend/params)
+    # why nothing of this file can be realized (no system or horizon, options that do not
+    # fit the horizon: backends.base.program_problem): every verdict carries it; commands
+    # raise it once
+    problem: CompileError | None = None
     # the loaded program and its context per run() request: a second run() reuses them
     kept: dict = field(default_factory=dict, compare=False, repr=False)
 
@@ -55,7 +60,7 @@ class Compiled:
 
     def text(self, stage: str = "checked", hashes: bool = False) -> str:
         """The IR at `stage`; `hashes` ends each instruction with its content hash."""
-        program = self.stages[stage]
+        program = self.stages[check_stage(stage, tuple(self.stages))]
         return format_program(program, value_hashes(program, self.hash_context)
                               if hashes else None)
 
@@ -85,6 +90,7 @@ class Compiled:
         it, so one spec runs on both: `compiled.run(backend="hz")`. A rejected
         spec raises its CompileError.
         """
+        specs = spec_names(specs)
         if backend is not None and backend != self.backend:
             names = [b.name for b in self.ir.blocks]
             only = names[0] if len(names) == 1 else None
@@ -139,6 +145,7 @@ def compile_spec(source: str | SpecFile, backend: str = "hj", spec: str | None =
     `options` override the spec's backend block (e.g. {"tubes": False});
     `passes` replaces the default pipeline; `spec` compiles one spec only.
     """
+    check_compile_args(source, backend, spec, options, allow_over, passes, verify_each)
     spec_file = source if isinstance(source, SpecFile) else parse(source)
     if options:
         spec_file = apply_overrides(spec_file, [f"{backend}.{k}={_option_text(v)}"
@@ -155,15 +162,18 @@ def compile_spec(source: str | SpecFile, backend: str = "hj", spec: str | None =
         realized = run_pipeline(lowered, rewrites, verify_each) if rewrites else lowered
         checked, verdicts = check(realized, typing_context(impl, opts, spec_file.system),
                                   allow_over)
-    problem = impl.system_problem(spec_file.system)
-    if problem is not None:
-        error = CompileError(problem.message, problem.span, hint=problem.hint)
-        verdicts = {n: v if _unrepresentable(checked, n, v, impl) else
-                    Verdict(n, v.root, False, error) for n, v in verdicts.items()}
+    unfit = program_problem(spec_file, backend, opts)
+    problem = impl.system_problem(spec_file.system) or unfit
+    error = None if problem is None else CompileError(problem.message, problem.span,
+                                                      hint=problem.hint)
+    if error is not None:
+        verdicts = {n: v if problem is not unfit and _unrepresentable(checked, n, v, impl)
+                    else Verdict(n, v.root, False, error) for n, v in verdicts.items()}
     stages = {"parsed": parsed, "lowered": lowered, "checked": checked}
     guards = tuple(dict.fromkeys(spec_file.guards + decided.guards))
     return Compiled(spec_file, backend, opts, logic, stages, verdicts, allow_over,
-                    warnings=warnings, guards=guards)
+                    warnings=warnings, guards=guards,
+                    problem=error if problem is unfit else None)
 
 
 def _unrepresentable(program: Program, spec: str, verdict: Verdict, impl: Any) -> bool:
