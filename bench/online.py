@@ -1,4 +1,4 @@
-"""Online updates (DESIGN.md §10): a Workspace against the warm solve it avoids repeating.
+"""Online updates (README: "Online updates"): a Workspace against the warm solve it avoids.
 
     python bench/online.py                      # double integrator 91x91 WENO5, overtaking
     python bench/online.py --quick              # small grids, a smoke test

@@ -47,11 +47,11 @@ PAPER_GRID, PYSPECT_GRID = (201, 11, 13, 31), (201, 15, 13, 51)
 HORIZON, CAR_SPEED, CAR_LENGTH = 15.0, 16.0, 40.0
 LO, HI = np.array([-50.0, -3.5, -0.5, 10.0]), np.array([350.0, 3.5, 0.5, 30.0])
 WHEELBASE, A_BOX, DELTA_BOX = 2.7, (-2.0, 2.0), (-0.3, 0.3)
-# pyspect 1.2 on this kind of machine (DESIGN.md §8), not rerun here
+# pyspect 1.2 on this kind of machine (the design notes of this project), not rerun here
 # the TVD-RK order paired with each scheme, as in hj_reachability's presets
 # (tests/backends/hj/oracle.py; not imported here: it would load hj_reachability into our process)
 INTEGRATOR = {"first": "rk1", "eno2": "rk2", "weno3": "rk3", "weno5": "rk3"}
-PYSPECT_REFERENCE = "pyspect 1.2 (DESIGN.md §8, not rerun): 232 s, 2.6 GB"
+PYSPECT_REFERENCE = "pyspect 1.2 (published figure, not rerun): 232 s, 2.6 GB"
 
 
 def timed_runs(run, repeats: int, budget: float) -> dict:

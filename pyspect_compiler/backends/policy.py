@@ -5,7 +5,7 @@ into a feedback policy by walking the spec's IR (modes.py). It never branches
 on a backend's name: it asks the runtime of the generated module for
 `rt.controller(ctx, nodes)`, where `nodes` maps IR value names ("%0", "%p")
 to the runtime's results of the values the policy reads, and talks to that
-object through this protocol only. The semantics are DESIGN §9 / docs:
+object through this protocol only. The semantics are in docs/semantics.md:
 
 - hj: V of a node at (t, z) by multilinear interpolation of its tube; the
   input minimizes the node's Hamiltonian against the worst disturbance, with
@@ -74,7 +74,7 @@ def halfspace_bounds(normal: np.ndarray, offset: float, u_lo: np.ndarray,
 
 
 class HasPolicy:
-    """What result classes inherit for `result.policy()` (DESIGN §9).
+    """What result classes inherit for `result.policy()` (docs/semantics.md).
 
     `compiled.run()` (the API layer, which knows the synthesis layer) hands each
     result a factory; the runtimes themselves never build policies.

@@ -1,7 +1,7 @@
 """Pre-flight resource estimates: what a solve will need, known before it allocates.
 
 Pure arithmetic on the program's shape (no JAX, nothing allocated), so that
-`run` can report it and refuse a solve that cannot fit (DESIGN §11). The hj
+`run` can report it and refuse a solve that cannot fit (README, "More than one device"). The hj
 figure is per device: a grid split over N devices along one axis keeps 1/N
 of every grid array on each, plus the halo cells its stencils read.
 """

@@ -1,4 +1,4 @@
-"""Nonlinear predicates: level-set expressions over states and `t` (DESIGN.md §3).
+"""Nonlinear predicates: level-set expressions over states and `t` (docs/language.md).
 
 A comparison term that is not affine (`x^2 + y^2`, `sqrt(x^2 + y^2)`,
 `abs(theta)`) is kept as the resolved expression itself. Predicate lowering

@@ -1,4 +1,4 @@
-"""From the set to a controller (DESIGN §9): a spec's policy, closed-loop simulation, the check.
+"""From the set to a controller (docs/semantics.md): policy, closed-loop simulation, check.
 
     policy = realize_policy(compile_spec("specs/double_integrator.spec", "hj"), "safe")
     u, mode = policy(0.0, [10.0, 2.0])

@@ -1,6 +1,6 @@
 """The mode machine of a spec: which temporal node the controller pursues, and when to switch.
 
-Built from the checked IR of one spec (DESIGN §9, docs/semantics.md), walking
+Built from the checked IR of one spec (docs/semantics.md, "From the set to a controller"), walking
 from its root; a mode is an int indexing `ModeMachine.modes`:
 
 - `keep`   rci / always_d (C): steer to stay in the node's tube, forever. With

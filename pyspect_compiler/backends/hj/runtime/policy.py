@@ -100,7 +100,7 @@ class HJController:
     def admissible(self, node: str, t: float, z: np.ndarray) -> Admissible:
         """{u : V + dt (∂V/∂t + ∇V·f(z, u, d)) <= 0 ∀d}, dt the control period.
 
-        On the boundary (V = 0) this is DESIGN §9's {u : ∂V/∂t + ∇V·f <= 0 ∀d};
+        On the boundary (V = 0) this is {u : ∂V/∂t + ∇V·f <= 0 ∀d} (docs/semantics.md);
         inside, the inputs that keep V <= 0 over one control period to first
         order, so deep inside every input is admissible. Control-affine: a
         halfspace cut of the input box; otherwise bounds of a sampled input box.

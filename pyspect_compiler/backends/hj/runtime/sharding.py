@@ -1,4 +1,4 @@
-"""Grid arrays laid out over several devices with jax.sharding (DESIGN §11).
+"""Grid arrays laid out over several devices with jax.sharding (README, "More than one device").
 
 Every grid array of a program (a set's values, a tube, the constraint and
 target functions, the stencils computed from them) is split along one grid
