@@ -1,8 +1,10 @@
-"""Flags every compiling command shares: the file, `--set` overrides, `--allow-over`."""
+"""What the commands share: the file, `--set`, `--allow-over`, and a rejected spec's note."""
 
 from __future__ import annotations
 
 import argparse
+import sys
+from typing import Any
 
 
 def add_spec_args(parser: argparse.ArgumentParser) -> None:
@@ -12,3 +14,13 @@ def add_spec_args(parser: argparse.ArgumentParser) -> None:
                              "--set param.a_max=0.8")
     parser.add_argument("--allow-over", action="store_true",
                         help="accept specs whose result is only an over-approximation")
+
+
+def has_policy(compiled: Any, name: str, backend: str) -> bool:
+    """Whether spec `name` was accepted (so it has a policy); if not, say why on stderr."""
+    verdict = compiled.verdicts[name]
+    if verdict.accepted:
+        return True
+    print(f"{name}: rejected on {backend}: no policy", file=sys.stderr)
+    print(verdict.error.render() if verdict.error else "", file=sys.stderr)
+    return False

@@ -11,13 +11,12 @@ from __future__ import annotations
 
 import argparse
 import json
-import sys
 from typing import Any
 
 from ..diagnostics import CompileError, Span
 from ..options import BACKENDS
 from ..synthesis import realize_policy
-from .common import add_spec_args
+from .common import add_spec_args, has_policy
 from .run import compile_for, requested
 from .simulate import full_state
 
@@ -50,10 +49,7 @@ def run(args: argparse.Namespace) -> int:
     state = dict(zip(state_names, full_state(args.at, state_names, "--at"), strict=True))
     status = 0
     for name in names:
-        verdict = compiled.verdicts[name]
-        if not verdict.accepted:
-            print(f"{name}: rejected on {args.backend}: no policy", file=sys.stderr)
-            print(verdict.error.render() if verdict.error else "", file=sys.stderr)
+        if not has_policy(compiled, name, args.backend):
             status = 2
             continue
         policy = realize_policy(compiled, name)

@@ -21,7 +21,7 @@ from ..diagnostics import CompileError, Span
 from ..options import BACKENDS
 from ..outputs import check_output, npz_path
 from ..synthesis import DISTURBANCES, Simulation, realize_policy, sample_inside, simulate
-from .common import add_spec_args
+from .common import add_spec_args, has_policy
 from .run import compile_for, parse_state, requested, save_path
 
 
@@ -74,10 +74,7 @@ def run(args: argparse.Namespace) -> int:
             check_output(npz_path(path) if flag == "--save" else path, flag, args.file)
     status = 0
     for name in names:
-        verdict = compiled.verdicts[name]
-        if not verdict.accepted:
-            print(f"{name}: rejected on {args.backend}: no policy", file=sys.stderr)
-            print(verdict.error.render() if verdict.error else "", file=sys.stderr)
+        if not has_policy(compiled, name, args.backend):
             status = 2
             continue
         policy = realize_policy(compiled, name)
