@@ -6,6 +6,8 @@ import argparse
 import sys
 from typing import Any
 
+from ..options import BACKENDS
+
 
 def add_spec_args(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("file", metavar="FILE", help="the .spec file")
@@ -14,6 +16,14 @@ def add_spec_args(parser: argparse.ArgumentParser) -> None:
                              "--set param.a_max=0.8")
     parser.add_argument("--allow-over", action="store_true",
                         help="accept specs whose result is only an over-approximation")
+
+
+def add_target_args(parser: argparse.ArgumentParser, verb: str | None = None) -> None:
+    """`--backend` (required) and the repeatable `--spec NAME` of a command that realizes specs."""
+    parser.add_argument("--backend", choices=BACKENDS, required=True)
+    doing = f"{verb} only this spec" if verb else "only this spec"
+    parser.add_argument("--spec", action="append", metavar="NAME",
+                        help=f"{doing} (repeatable); default: every spec")
 
 
 def has_policy(compiled: Any, name: str, backend: str) -> bool:

@@ -14,9 +14,8 @@ import json
 from typing import Any
 
 from ..diagnostics import CompileError, Span
-from ..options import BACKENDS
 from ..synthesis import realize_policy
-from .common import add_spec_args, has_policy
+from .common import add_spec_args, add_target_args, has_policy
 from .run import compile_for, requested
 from .simulate import full_state
 
@@ -26,9 +25,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "controls", help="the least-restrictive set of inputs at a state",
         description="Print, per spec, the inputs that keep the state in the spec's set.")
     add_spec_args(parser)
-    parser.add_argument("--backend", choices=BACKENDS, required=True)
-    parser.add_argument("--spec", action="append", metavar="NAME",
-                        help="only this spec (repeatable); default: every spec")
+    add_target_args(parser)
     parser.add_argument("--at", required=True, metavar="STATE", help="the state, e.g. x=45,v=3")
     parser.add_argument("--time", type=float, default=0.0, metavar="T",
                         help="the time (default 0; steps for a discrete system)")

@@ -9,9 +9,8 @@ from ..backends.execute import emit
 from ..compiler import compile_spec
 from ..diagnostics import CompileError
 from ..frontend.overrides import load_spec
-from ..options import BACKENDS
 from ..outputs import check_output, write_text
-from .common import add_spec_args
+from .common import add_spec_args, add_target_args
 
 
 def policy_code(compiled, specs: list[str] | None) -> str:
@@ -34,9 +33,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         description="Compile FILE for a backend and write the generated Python module "
                     "(run it with `python prog.py --out result.npz`).")
     add_spec_args(parser)
-    parser.add_argument("--backend", choices=BACKENDS, required=True)
-    parser.add_argument("--spec", action="append", metavar="NAME",
-                        help="emit only this spec (repeatable); default: every spec")
+    add_target_args(parser, 'emit')
     parser.add_argument("-o", "--output", metavar="PATH", help="write here instead of stdout")
     parser.add_argument("--policy", action="store_true",
                         help="also emit the spec's controller: control(t, z, mode) -> (u, mode)")

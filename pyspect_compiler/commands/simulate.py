@@ -18,10 +18,9 @@ from typing import Any
 import numpy as np
 
 from ..diagnostics import CompileError, Span
-from ..options import BACKENDS
 from ..outputs import check_output, npz_path
 from ..synthesis import DISTURBANCES, Simulation, realize_policy, sample_inside, simulate
-from .common import add_spec_args, has_policy
+from .common import add_spec_args, add_target_args, has_policy
 from .run import compile_for, parse_state, requested, save_path
 
 
@@ -41,9 +40,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         description="Realize each spec's policy, simulate it from one state or from states "
                     "sampled inside the set, and check every trajectory with the monitor.")
     add_spec_args(parser)
-    parser.add_argument("--backend", choices=BACKENDS, required=True)
-    parser.add_argument("--spec", action="append", metavar="NAME",
-                        help="simulate only this spec (repeatable); default: every spec")
+    add_target_args(parser, 'simulate')
     start = parser.add_mutually_exclusive_group(required=True)
     start.add_argument("--from", dest="start", metavar="STATE",
                        help="one initial state, e.g. x=-40,y=-1.75,theta=0,v=20")

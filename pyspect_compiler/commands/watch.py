@@ -16,9 +16,8 @@ import time
 from collections.abc import Callable
 
 from ..diagnostics import CompileError
-from ..options import BACKENDS
 from ..workspace import Workspace
-from .common import add_spec_args
+from .common import add_spec_args, add_target_args
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -26,9 +25,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "watch", help="re-run the specs of a file on every save",
         description="Watch FILE; on every save recompile it and realize only what changed.")
     add_spec_args(parser)
-    parser.add_argument("--backend", choices=BACKENDS, required=True)
-    parser.add_argument("--spec", action="append", metavar="NAME",
-                        help="run only this spec (repeatable); default: every spec")
+    add_target_args(parser, 'run')
     parser.add_argument("--cache", metavar="DIR", help="also keep realized values in DIR")
     parser.add_argument("--interval", type=float, default=0.3, metavar="S",
                         help="seconds between two looks at the file (default 0.3)")
