@@ -45,11 +45,13 @@ def copy_bandwidth(megabytes: int = 64, repeats: int = 7) -> float:
 def _step_loop(ctx: rt.HJContext, steps: int):
     """`steps` of the solver's update (TVD-RK step, then max with the constraint), looped
     as the solver loops them (in place where it steps in place, integrators.repeat)."""
-    step, rhs, dt = tvd_rk(ctx.integrator), spatial_rhs(ctx), ctx.dt
+    rows = ctx.rows
+    step, rhs, dt = tvd_rk(ctx.integrator), spatial_rhs(ctx, rows), ctx.dt
 
     def run(v, c):
+        c = rows.widen(c)
         return repeat(lambda _, v: jnp.maximum(step(v, rhs, dt), c), steps, v,
-                      ctx.steps_in_place)
+                      ctx.steps_in_place, rows.width)
 
     return _compiled(run, ctx)
 

@@ -18,6 +18,7 @@ from .grid import Grid
 from .hamiltonian import build_hamiltonian
 from .integrators import INTEGRATORS, cfl_substeps
 from .result import HJResult
+from .rows import Rows, step_width
 from .sharding import Layout
 from .timefn import sample
 
@@ -95,6 +96,14 @@ class HJContext:
         against 0.59 s, the 4-D overtaking grid 101x11x13x31 4.1 s against 2.2 s)."""
         return (self.accuracy == "first" and self.grid.ndim <= 2 and self.layout.count == 1
                 and self.layout.devices[0].platform == "cpu")
+
+    @property
+    def rows(self) -> Rows:
+        """The rows the time steps run on (rows.py): a few cells wider than the grid's
+        where that vectorizes the in-place first-order step (float32, two axes)."""
+        n = self.grid.shape[-1]
+        wide = self.steps_in_place and self.grid.ndim == 2 and self.dtype == "float32"
+        return Rows(n, step_width(n) if wide else n)
 
     def count_solve(self) -> int:
         """Number the solves of the program being traced (for progress reports)."""

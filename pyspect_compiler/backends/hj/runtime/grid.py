@@ -171,7 +171,9 @@ class Grid:
         end, the ghost cells of `pad` (the same values). Built from pad, slice
         and select only, never a concatenation, so XLA fuses the read into the
         kernel that uses it: a first-order step is one pass over the grid
-        instead of a padded copy of V per axis plus the update.
+        instead of a padded copy of V per axis plus the update. The ends are the grid's,
+        not the array's: on the wider rows of rows.py the extra cells lie past the end,
+        and the ghost select keeps the last grid point from reading them.
         """
         if offset == 0:
             return values

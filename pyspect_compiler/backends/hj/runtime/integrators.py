@@ -55,36 +55,64 @@ def cfl_substeps(interval: float, cfl_rate: float, cfl: float) -> tuple[int, flo
     return steps, interval / steps
 
 
-def repeat(substep: Callable, steps, v, in_place: bool):
-    """substep(k, v) for k = 0 .. steps - 1 (steps an int, or traced with lifted params).
+class Buffers:
+    """How V is held while substeps advance it: as it is, or in place in two buffers.
 
-    in_place (HJContext.steps_in_place says where): every step writes its result in place
+    In place (HJContext.steps_in_place says where), every step writes its result in place
     into the other of two buffers one row taller than the grid. XLA's CPU compiler splits a
     big loop fusion over its threads unless the fusion updates a buffer in place (a
     dynamic-update-slice root), and the split fused first-order step runs slower than one
-    thread (361x361: 136 us a step split, 73 us in place).
+    thread (361x361: 136 us a step split, 73 us in place). `width`: the buffers' rows are
+    this long (rows.py; the extra cells start as copies of the last one) and substep steps
+    them whole. A solve holds V this way from its first interval to its last, so that no
+    interval pads and trims it again (on 91x91 that was a fifth of the solve).
     """
-    if not in_place:
-        return lax.fori_loop(0, steps, substep, v)
-    rows = v.shape[0]
-    origin = (0,) * v.ndim
 
-    def into(buffer, k, source):
-        return lax.dynamic_update_slice(buffer, substep(k, source[:rows]), origin)
+    def __init__(self, in_place: bool, shape: tuple[int, ...], width: int | None = None):
+        self.in_place, self.shape = in_place, tuple(shape)
+        self.width = shape[-1] if width is None else width
 
-    def two(i, buffers):  # a then b, no swap: a carried swap would copy both buffers
-        a, b = buffers
-        b = into(b, 2 * i, a)
-        return into(a, 2 * i + 1, b), b
+    def hold(self, v):
+        """V as the steps hold it."""
+        if not self.in_place:
+            return v
+        spare = [(0, 0)] * (v.ndim - 1) + [(0, self.width - self.shape[-1])]
+        spare[0] = (0, spare[0][1] + 1)  # the spare row (on a 1-D grid, a spare cell)
+        return jnp.pad(v, spare, mode="edge")
 
-    a = jnp.concatenate([v, jnp.zeros((1, *v.shape[1:]), v.dtype)])
-    a, b = lax.fori_loop(0, steps // 2, two, (a, a))
+    def value(self, held):
+        """The grid's V from what the steps hold."""
+        if not self.in_place:
+            return held
+        return held[:self.shape[0]][..., :self.shape[-1]]
 
-    def odd():  # the last step's index as a traced int, as fori_loop passes the others
-        return into(b, jnp.asarray(steps - 1, jnp.int32), a)[:rows]
-    if isinstance(steps, int):
-        return odd() if steps % 2 else a[:rows]
-    return lax.cond(steps % 2 == 1, odd, lambda: a[:rows])
+    def run(self, substep: Callable, steps, held):
+        """substep(k, v) for k = 0 .. steps - 1 (an int, or traced with lifted params)."""
+        if not self.in_place:
+            return lax.fori_loop(0, steps, substep, held)
+        rows, origin = self.shape[0], (0,) * held.ndim
+
+        def into(buffer, k, source):
+            return lax.dynamic_update_slice(buffer, substep(k, source[:rows]), origin)
+
+        def two(i, buffers):  # a then b, no swap: a carried swap would copy both buffers
+            a, b = buffers
+            b = into(b, 2 * i, a)
+            return into(a, 2 * i + 1, b), b
+
+        a, b = lax.fori_loop(0, steps // 2, two, (held, held))
+
+        def odd():  # the last step's index as a traced int, as fori_loop passes the others
+            return into(b, jnp.asarray(steps - 1, jnp.int32), a)
+        if isinstance(steps, int):
+            return odd() if steps % 2 else a
+        return lax.cond(steps % 2 == 1, odd, lambda: a)
+
+
+def repeat(substep: Callable, steps, v, in_place: bool, width: int | None = None):
+    """substep(k, v) for k = 0 .. steps - 1, V held as Buffers(in_place, width) say."""
+    buffers = Buffers(in_place, v.shape, width)
+    return buffers.value(buffers.run(substep, steps, buffers.hold(v)))
 
 
 _STEPS = {"rk1": _rk1, "rk2": _rk2, "rk3": _rk3}  # one per INTEGRATORS choice (a test checks)

@@ -17,10 +17,10 @@ import jax
 import jax.numpy as jnp
 from jax import lax
 
-from .integrators import repeat, tvd_rk
+from .integrators import Buffers, tvd_rk
 from .schemes import GHOSTS, from_slopes
 from .sets import intersect
-from .timefn import as_time_fn, is_static
+from .timefn import TimeFn, as_time_fn, is_static
 
 
 def reach(ctx, target, constraint):
@@ -53,9 +53,12 @@ def within_box(ctx, constraint):
     return intersect(ctx, constraint, ctx.cast(reduce(jnp.maximum, walls)))
 
 
-def spatial_rhs(ctx) -> Callable:
-    """dV/dtau = H(z, p_mean) + sum_i alpha_i (p_i^+ - p_i^-) / 2  (Lax-Friedrichs)."""
-    grid, ham, scheme = ctx.grid, ctx.hamiltonian, ctx.accuracy
+def spatial_rhs(ctx, rows=None) -> Callable:
+    """dV/dtau = H(z, p_mean) + sum_i alpha_i (p_i^+ - p_i^-) / 2  (Lax-Friedrichs).
+
+    `rows` (ctx.rows): for V on those stepping rows rather than on the grid's."""
+    grid, scheme = ctx.grid, ctx.accuracy
+    ham = ctx.hamiltonian if rows is None else rows.hamiltonian(ctx.hamiltonian)
     width = GHOSTS[scheme]
     split = () if ctx.layout.count == 1 else (ctx.layout.axis,)  # split over devices
 
@@ -96,20 +99,25 @@ def _backward(ctx, impose: Callable, constraint, target=None):
     constraint enters through its upper bound over the step just taken, so a
     state the constraint excludes at any time in that step is excluded.
     """
-    step, rhs = tvd_rk(ctx.integrator), spatial_rhs(ctx)
+    rows = ctx.rows
+    if isinstance(constraint, TimeFn) or isinstance(target, TimeFn):
+        rows = rows.unpadded()  # padded inside the step, a function of t slows it (rows.py)
+    step, rhs = tvd_rk(ctx.integrator), spatial_rhs(ctx, rows)
     steps, dt = ctx.substeps, ctx.dt
-    c_fn = None if is_static(ctx, constraint) else as_time_fn(ctx, constraint)
-    g_fn = None if target is None or is_static(ctx, target) else as_time_fn(ctx, target)
+    c_fn = None if is_static(ctx, constraint) else as_time_fn(ctx, constraint, rows)
+    g_fn = None if target is None or is_static(ctx, target) else as_time_fn(ctx, target, rows)
+    c_static = rows.widen(constraint) if c_fn is None else None
+    g_static = rows.widen(target) if target is not None and g_fn is None else None
     times = ctx.times_array()
     report = _progress_reporter(ctx)
 
-    def imposed(v, now, before):
-        c = constraint if c_fn is None else c_fn.bounds(now, before)[1]
+    def imposed(v, now, before):  # on the stepping rows
+        c = c_static if c_fn is None else c_fn.bounds(now, before)[1]
         if target is None:
             return impose(v, c)
-        return impose(v, c, target if g_fn is None else g_fn(now))
+        return impose(v, c, g_static if g_fn is None else g_fn(now))
 
-    def interval(v, index):  # interval `index` is [t_index, t_index+1]
+    def interval(held, index):  # interval `index` is [t_index, t_index+1]
         later = times[index + 1]
         span = later - times[index]
 
@@ -119,21 +127,24 @@ def _backward(ctx, impose: Callable, constraint, target=None):
             before = later - span * (k.astype(span.dtype) / steps)
             return imposed(v, now, before)
 
-        v = repeat(substep, steps, v, ctx.steps_in_place)
+        held = buffers.run(substep, steps, held)
         if report is not None:
             jax.debug.callback(report, index)
-        return v, v
+        return held, buffers.value(held)
 
     start = constraint if target is None else target
     final = ctx.cast(start if is_static(ctx, start) else as_time_fn(ctx, start)(times[-1]))
     count = len(ctx.times) - 1
+    buffers = Buffers(ctx.steps_in_place, final.shape, rows.width)
 
-    def sample(v, index):
+    def sample(held, index):
         # index == count emits V at T itself, so the scan writes the whole tube in place
         # (no concatenation: on big grids a tube copy is hundreds of MB)
-        return lax.cond(index == count, lambda v: (v, v), lambda v: interval(v, index), v)
+        return lax.cond(index == count, lambda held: (held, buffers.value(held)),
+                        lambda held: interval(held, index), held)
 
-    _, tube = lax.scan(sample, final, jnp.arange(count + 1), length=count + 1, reverse=True)
+    _, tube = lax.scan(sample, buffers.hold(final), jnp.arange(count + 1), length=count + 1,
+                       reverse=True)
     return tube
 
 

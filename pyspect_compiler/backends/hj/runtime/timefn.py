@@ -66,15 +66,16 @@ def interpolate(ctx, tube) -> Callable:
     return at
 
 
-def as_time_fn(ctx, value) -> TimeFn:
-    """Any set value as a TimeFn (a tube within one sample interval is linear in t)."""
+def as_time_fn(ctx, value, rows=None) -> TimeFn:
+    """Any set value as a TimeFn (a tube within one sample interval is linear in t).
+    `rows` (rows.py): a tube is read on those stepping rows, padded once, here."""
     if isinstance(value, TimeFn):
         return value
     value = ctx.cast(value)
     if is_tube(ctx, value):
         # A tube is an earlier solve's own approximation, sampled: read at the step's
         # time (t0), as reference solvers read a tube, rather than bounded over the step.
-        at = interpolate(ctx, value)
+        at = interpolate(ctx, value if rows is None else rows.widen(value))
         return TimeFn(at, lambda t0, t1: (at(t0), at(t0)))
     return TimeFn(lambda t: value, lambda t0, t1: (value, value))
 

@@ -49,13 +49,16 @@ def always_for(ctx, constraint, span: float):
 
 def _stepper(ctx, constraint, escape):
     """v -> v one sample interval earlier, imposing the constraint and the escape."""
-    step, rhs, dt, substeps = tvd_rk(ctx.integrator), spatial_rhs(ctx), ctx.dt, ctx.substeps
-    c, g = ctx.cast(within_box(ctx, constraint)), ctx.cast(escape)
+    rows = ctx.rows
+    step, dt, substeps = tvd_rk(ctx.integrator), ctx.dt, ctx.substeps
+    rhs = spatial_rhs(ctx, rows)
+    c = rows.widen(ctx.cast(within_box(ctx, constraint)))
+    g = rows.widen(ctx.cast(escape))
 
     def interval(v):
         def substep(_, v):
             return jnp.minimum(jnp.maximum(step(v, rhs, dt), c), g)
-        return repeat(substep, substeps, v, ctx.steps_in_place)
+        return repeat(substep, substeps, v, ctx.steps_in_place, rows.width)
     return interval
 
 

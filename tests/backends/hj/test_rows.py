@@ -1,0 +1,116 @@
+"""Stepping on rows wider than the grid (runtime/rows.py) gives the grid's own values.
+
+The extra cells only change how LLVM vectorizes the step: every solve that steps in
+place (reach, rci, a time-varying constraint and target, a tube constraint, the windows,
+traced params) must give bit for bit what it gives on rows of the grid's width, and no
+value in the extra cells, NaN included, may reach a grid cell.
+"""
+
+from __future__ import annotations
+
+import jax.numpy as jnp
+import numpy as np
+import pytest
+
+from pyspect_compiler.backends.hj import runtime as rt
+from pyspect_compiler.backends.hj.runtime.integrators import Buffers
+from pyspect_compiler.backends.hj.runtime.rows import Rows, step_width
+
+from .systems import double_integrator
+
+
+@pytest.mark.parametrize("n, width", [
+    (31, 33), (45, 49), (61, 65), (79, 81), (91, 97), (92, 97), (96, 97), (127, 129),
+    (97, 97), (33, 33),                  # one cell past whole vectors already
+    (11, 11), (15, 15), (101, 101),      # padding would add more than a tenth or 6 cells
+    (128, 128), (241, 241), (361, 361),  # long rows keep their width
+])
+def test_step_width(n, width):
+    assert step_width(n) == width
+
+
+def _program(c):
+    box, universe, empty = rt.box(c, {"x": (-50.0, 50.0)}), rt.universe(c), rt.empty(c)
+    goal = rt.box(c, {"x": (-20.0, 20.0), "v": (-2.0, 2.0)})
+    moving = rt.halfspace(c, {"x": 1.0, "t": 1.0}, 60.0)   # x <= 60 - t
+    return {
+        "G p": rt.rci(c, box),
+        "F goal": rt.reach(c, goal, universe),
+        "G F goal": rt.rci(c, rt.reach(c, goal, box)),            # a tube as the constraint
+        "G moving": rt.rci(c, moving),                            # a function of t
+        "moving U goal": rt.reach(c, goal, rt.intersect(c, moving, box)),
+        "F[2,4] goal": rt.pre_for(c, rt.until_for(c, goal, universe, 2.0), universe, empty,
+                                  2.0, strong=True),
+        "G[0,4] p": rt.always_for(c, box, 4.0),
+    }
+
+
+def _context(params=None) -> rt.HJContext:
+    return rt.HJContext(double_integrator(), 8.0, (31, 31), accuracy="first",
+                        integrator="rk1", time_samples=5, params=params)
+
+
+def _solve(params=None):
+    return {name: r.tube for name, r in rt.realize(_context(params), _program).items()}
+
+
+def _grid_width_rows(monkeypatch):
+    monkeypatch.setattr(rt.HJContext, "rows",
+                        property(lambda self: Rows(self.grid.shape[-1], self.grid.shape[-1])))
+
+
+@pytest.mark.parametrize("params", [None, {"unused": 1.0}])  # with params, traced numbers
+def test_wider_rows_give_the_grids_values(monkeypatch, params):
+    assert _context(params).steps_in_place and _context(params).rows.width == 33
+    wide = _solve(params)
+    _grid_width_rows(monkeypatch)
+    plain = _solve(params)
+    for name in plain:
+        np.testing.assert_array_equal(wide[name], plain[name], err_msg=name)
+
+
+def test_nothing_reads_the_extra_cells(monkeypatch):
+    """NaN in every extra cell at the start of each solve changes no grid value."""
+    plain = _solve()
+    hold = Buffers.hold
+
+    def hold_nan(self, v):
+        held = hold(self, v)
+        if self.width == self.shape[-1]:
+            return held
+        return held.at[..., self.shape[-1]:].set(jnp.nan)
+
+    monkeypatch.setattr(Buffers, "hold", hold_nan)
+    poisoned = _solve()
+    for name in plain:
+        assert np.all(np.isfinite(poisoned[name])), name
+        np.testing.assert_array_equal(poisoned[name], plain[name], err_msg=name)
+
+
+def test_widen_pads_only_arrays_along_the_rows():
+    rows = Rows(4, 6)
+    grid = jnp.arange(8.0).reshape(2, 4)
+    np.testing.assert_array_equal(rows.widen(grid), [[0, 1, 2, 3, 3, 3], [4, 5, 6, 7, 7, 7]])
+    column = jnp.ones((2, 1))
+    assert rows.widen(column) is column and rows.widen(2.5) == 2.5
+    tube = jnp.zeros((3, 2, 4))
+    assert rows.widen(tube).shape == (3, 2, 6)
+
+
+@pytest.mark.parametrize("constraint, width", [
+    (lambda c: rt.box(c, {"x": (-50.0, 50.0)}), 33),                        # static
+    (lambda c: rt.reach(c, rt.box(c, {"x": (-9.0, 9.0)}), rt.universe(c)), 33),  # a tube
+    (lambda c: rt.halfspace(c, {"x": 1.0, "t": 1.0}, 60.0), 31),            # a function of t
+])
+def test_which_solves_step_on_wider_rows(monkeypatch, constraint, width):
+    """A function of t would be padded inside every step (rows.py): grid rows for it."""
+    widths = []
+    init = Buffers.__init__
+
+    def recording(self, in_place, shape, width=None):
+        init(self, in_place, shape, width)
+        widths.append(self.width)
+
+    monkeypatch.setattr(Buffers, "__init__", recording)
+    rt.realize(_context(), lambda c: {"G": rt.rci(c, constraint(c))})
+    assert widths[-1] == width
