@@ -8,6 +8,7 @@ value in the extra cells, NaN included, may reach a grid cell.
 
 from __future__ import annotations
 
+import jax
 import jax.numpy as jnp
 import numpy as np
 import pytest
@@ -15,8 +16,9 @@ import pytest
 from pyspect_compiler.backends.hj import runtime as rt
 from pyspect_compiler.backends.hj.runtime.integrators import Buffers
 from pyspect_compiler.backends.hj.runtime.rows import Rows, step_width
+from pyspect_compiler.dynamics.model import HJSystem
 
-from .systems import double_integrator
+from .systems import double_integrator, integrator_1d
 
 
 @pytest.mark.parametrize("n, width", [
@@ -69,6 +71,35 @@ def test_wider_rows_give_the_grids_values(monkeypatch, params):
         np.testing.assert_array_equal(wide[name], plain[name], err_msg=name)
 
 
+def _turning(open_x: bool) -> HJSystem:
+    """x' = cos(h), h' = u: h, the rows' axis, is periodic (its ends wrap); x open or not."""
+    return HJSystem(
+        state_names=("x", "h"), input_names=("u",), dist_names=(),
+        state_lo=np.array([-2.0, -np.pi]), state_hi=np.array([2.0, np.pi]),
+        periodic=(False, True), u_lo=np.array([-1.0]), u_hi=np.array([1.0]),
+        d_lo=np.zeros(0), d_hi=np.zeros(0), affine=True,
+        drift=lambda z: [np.cos(z[1]), 0.0 * z[0]],
+        input_gain=lambda z: [[0.0], [1.0]], dist_gain=lambda z: [[], []],
+        open_axes=(open_x, False))
+
+
+@pytest.mark.parametrize("open_x", [False, True])
+def test_a_periodic_row_axis_wraps_at_the_grids_end(monkeypatch, open_x):
+    def solve():
+        ctx = rt.HJContext(_turning(open_x), 2.0, (21, 31), accuracy="first",
+                           integrator="rk1", time_samples=3)
+        return rt.realize(ctx, lambda c: {
+            "G": rt.rci(c, rt.box(c, {"x": (-1.5, 1.5)})),
+            "F": rt.reach(c, rt.box(c, {"x": (-0.3, 0.3), "h": (0.0, 1.0)}), rt.universe(c))})
+
+    assert rt.HJContext(_turning(open_x), 2.0, (21, 31), accuracy="first").rows.width == 33
+    wide = solve()
+    _grid_width_rows(monkeypatch)
+    plain = solve()
+    for name in plain:
+        np.testing.assert_array_equal(wide[name].tube, plain[name].tube, err_msg=name)
+
+
 def test_nothing_reads_the_extra_cells(monkeypatch):
     """NaN in every extra cell at the start of each solve changes no grid value."""
     plain = _solve()
@@ -114,3 +145,14 @@ def test_which_solves_step_on_wider_rows(monkeypatch, constraint, width):
     monkeypatch.setattr(Buffers, "__init__", recording)
     rt.realize(_context(), lambda c: {"G": rt.rci(c, constraint(c))})
     assert widths[-1] == width
+
+
+def test_only_first_order_float32_2d_grids_step_on_wider_rows():
+    def width(system, grid, **options):
+        return rt.HJContext(system, 1.0, grid, integrator="rk1", **options).rows.width
+
+    assert width(double_integrator(), (31, 31), accuracy="first") == 33
+    assert width(double_integrator(), (31, 31), accuracy="weno5") == 31    # Grid.slopes
+    with jax.enable_x64(True):  # else the float64 context turns x64 on for every later test
+        assert width(double_integrator(), (31, 31), accuracy="first", dtype="float64") == 31
+    assert width(integrator_1d(), (31,), accuracy="first") == 31

@@ -100,9 +100,11 @@ class HJContext:
     @property
     def rows(self) -> Rows:
         """The rows the time steps run on (rows.py): a few cells wider than the grid's
-        where that vectorizes the in-place first-order step (float32, two axes)."""
+        where that vectorizes the in-place first-order step (float32, two axes; the wider
+        stencils read V through Grid.slopes, which works on the grid's rows only)."""
         n = self.grid.shape[-1]
-        wide = self.steps_in_place and self.grid.ndim == 2 and self.dtype == "float32"
+        wide = (self.steps_in_place and self.accuracy == "first" and self.grid.ndim == 2
+                and self.dtype == "float32")
         return Rows(n, step_width(n) if wide else n)
 
     def count_solve(self) -> int:
