@@ -109,7 +109,7 @@ def test_nothing_reads_the_extra_cells(monkeypatch):
         held = hold(self, v)
         if self.width == self.shape[-1]:
             return held
-        return held.at[..., self.shape[-1]:].set(jnp.nan)
+        return tuple(buffer.at[..., self.shape[-1]:].set(jnp.nan) for buffer in held)
 
     monkeypatch.setattr(Buffers, "hold", hold_nan)
     poisoned = _solve()

@@ -64,33 +64,34 @@ class Buffers:
     dynamic-update-slice root), and the split fused first-order step runs slower than one
     thread (361x361: 136 us a step split, 73 us in place). `width`: the buffers' rows are
     this long (rows.py; the extra cells start as copies of the last one) and substep steps
-    them whole. A solve holds V this way from its first interval to its last, so that no
-    interval pads and trims it again (on 91x91 that was a fifth of the solve).
-    """
+    them whole. A solve holds V this way, both buffers, from its first interval to its last,
+    so that no interval pads, trims or copies it again (on 91x91 that was a fifth of the
+    solve)."""
 
     def __init__(self, in_place: bool, shape: tuple[int, ...], width: int | None = None):
         self.in_place, self.shape = in_place, tuple(shape)
         self.width = shape[-1] if width is None else width
 
     def hold(self, v):
-        """V as the steps hold it."""
+        """V as the steps hold it: V, or the two buffers (V in the first)."""
         if not self.in_place:
             return v
         spare = [(0, 0)] * (v.ndim - 1) + [(0, self.width - self.shape[-1])]
         spare[0] = (0, spare[0][1] + 1)  # the spare row (on a 1-D grid, a spare cell)
-        return jnp.pad(v, spare, mode="edge")
+        held = jnp.pad(v, spare, mode="edge")
+        return held, held
 
     def value(self, held):
         """The grid's V from what the steps hold."""
         if not self.in_place:
             return held
-        return held[:self.shape[0]][..., :self.shape[-1]]
+        return held[0][:self.shape[0]][..., :self.shape[-1]]
 
     def run(self, substep: Callable, steps, held):
         """substep(k, v) for k = 0 .. steps - 1 (an int, or traced with lifted params)."""
         if not self.in_place:
             return lax.fori_loop(0, steps, substep, held)
-        rows, origin = self.shape[0], (0,) * held.ndim
+        rows, origin = self.shape[0], (0,) * held[0].ndim
 
         def into(buffer, k, source):
             return lax.dynamic_update_slice(buffer, substep(k, source[:rows]), origin)
@@ -100,13 +101,13 @@ class Buffers:
             b = into(b, 2 * i, a)
             return into(a, 2 * i + 1, b), b
 
-        a, b = lax.fori_loop(0, steps // 2, two, (held, held))
+        a, b = lax.fori_loop(0, steps // 2, two, held)
 
         def odd():  # the last step's index as a traced int, as fori_loop passes the others
-            return into(b, jnp.asarray(steps - 1, jnp.int32), a)
+            return into(b, jnp.asarray(steps - 1, jnp.int32), a), a
         if isinstance(steps, int):
-            return odd() if steps % 2 else a
-        return lax.cond(steps % 2 == 1, odd, lambda: a)
+            return odd() if steps % 2 else (a, b)
+        return lax.cond(steps % 2 == 1, odd, lambda: (a, b))
 
 
 def repeat(substep: Callable, steps, v, in_place: bool, width: int | None = None):

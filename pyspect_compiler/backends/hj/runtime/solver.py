@@ -137,14 +137,17 @@ def _backward(ctx, impose: Callable, constraint, target=None):
     count = len(ctx.times) - 1
     buffers = Buffers(ctx.steps_in_place, final.shape, rows.width)
 
-    def sample(held, index):
-        # index == count emits V at T itself, so the scan writes the whole tube in place
-        # (no concatenation: on big grids a tube copy is hundreds of MB)
-        return lax.cond(index == count, lambda held: (held, buffers.value(held)),
-                        lambda held: interval(held, index), held)
+    def sample(carry, index):
+        held, tube = carry
+        held, value = interval(held, index)
+        return (held, lax.dynamic_update_index_in_dim(tube, value, index, 0)), None
 
-    _, tube = lax.scan(sample, buffers.hold(final), jnp.arange(count + 1), length=count + 1,
-                       reverse=True)
+    # the tube is carried and written in place, V at T first (no concatenation: on big
+    # grids a tube copy is hundreds of MB; no cond per sample either)
+    tube = lax.dynamic_update_index_in_dim(ctx.cast(jnp.zeros((count + 1, *final.shape))),
+                                           final, count, 0)
+    (_, tube), _ = lax.scan(sample, (buffers.hold(final), tube), jnp.arange(count),
+                            length=count, reverse=True)
     return tube
 
 
