@@ -78,6 +78,7 @@ class HJContext:
         self.progress = progress
         self._solves = 0
         self._compiled: dict = {}
+        self._placed: tuple | None = None  # the coordinates as program inputs (placed())
         self.xla_compile_s = 0.0  # of the last program compiled on this context
         self.params = dict(params or {})  # a program's `param`s (ctx.params, read as P)
 
@@ -106,6 +107,14 @@ class HJContext:
         wide = (self.steps_in_place and self.accuracy == "first" and self.grid.ndim == 2
                 and self.dtype == "float32")
         return Rows(n, step_width(n) if wide else n)
+
+    def placed(self) -> tuple:
+        """(grid axes, time samples) as program inputs on the devices, placed on the first
+        realize and kept: placing them again cost a warm 91x91 first-order solve 3 %."""
+        if self._placed is None:
+            self._placed = (tuple(self.layout.replicate(a) for a in self.grid.axes),
+                            self.layout.replicate(self.times))
+        return self._placed
 
     def count_solve(self) -> int:
         """Number the solves of the program being traced (for progress reports)."""
@@ -164,8 +173,7 @@ def realize(ctx: HJContext, program_fn: Callable[..., dict],
     `static`: the program solves nothing (only set algebra on given or new static sets), so
     it runs op by op, without compiling a program for it.
     """
-    axes = tuple(ctx.layout.replicate(a) for a in ctx.grid.axes)
-    times = ctx.layout.replicate(ctx.times)
+    axes, times = ctx.placed()
     given = {k: ctx.layout.replicate(np.asarray(v)) for k, v in (inputs or {}).items()}
     lifted = ctx.lifted()
     if static:
