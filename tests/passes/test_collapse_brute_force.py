@@ -1,6 +1,6 @@
 """Simplification keeps the meaning of nested temporal operators, by brute force: random
 formulas over G, F, U, X, &, | and negation, evaluated on every trace of the small finite
-system of test_window_dualities (1024 traces, N = 4 steps), before and after nnf, desugar
+system of traces.py (1024 traces, N = 4 steps), before and after nnf, desugar
 and simplify. The stacks of G and F that collapse (G G, F G F, a U G (a U b), ...) are drawn
 often, and X is mixed in, which must stop every collapse it sits between."""
 
@@ -11,59 +11,10 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from pyspect_compiler import parse
-from pyspect_compiler.frontend import ast as A
 from pyspect_compiler.ir.build import build_program
 from pyspect_compiler.passes import run_pipeline
 
-from .test_window_dualities import HEAD, IR_OPS, LETTER_X, LETTER_Y, TRACES, N, _eval_op
-
-
-def _next(arg: np.ndarray, strong: bool) -> np.ndarray:
-    out = np.empty_like(arg)
-    out[:, :-1] = arg[:, 1:]
-    out[:, -1] = not strong  # strong X is false at the last step, the weak next true
-    return out
-
-
-def reference(f: A.Formula) -> np.ndarray:
-    """The trace semantics of docs/semantics.md, read off the AST."""
-    if isinstance(f, A.PropRef):
-        return (LETTER_X if f.name == "p" else LETTER_Y).astype(bool)
-    if isinstance(f, A.TrueF | A.FalseF):
-        return np.full(TRACES.shape, isinstance(f, A.TrueF))
-    if isinstance(f, A.Unary):
-        arg = reference(f.arg)
-        if f.op == "not":
-            return ~arg
-        return _next(arg, True) if f.op == "X" else _eval_op(f.op, None, [arg])
-    left, right = reference(f.left), reference(f.right)
-    if f.op in ("and", "or"):
-        return left & right if f.op == "and" else left | right
-    return _eval_op(f.op, None, [left, right])
-
-
-def evaluate(program) -> np.ndarray:
-    values: dict[str, np.ndarray] = {}
-    for i in program.instrs():
-        args = [values[v.name] for v in i.operands]
-        if i.op == "prop":
-            name = i.attr("pred").expr.coeffs[0][0]
-            pred = i.attr("pred")
-            letters = LETTER_X if name == "x" else LETTER_Y
-            out = (letters >= pred.lo) & (letters <= pred.hi)
-        elif i.op in ("true", "false"):
-            out = np.full(TRACES.shape, i.op == "true")
-        elif i.op == "tl.not":
-            out = ~args[0]
-        elif i.op in ("tl.and", "tl.or"):
-            out = np.logical_and.reduce(args) if i.op == "tl.and" else np.logical_or.reduce(args)
-        elif i.op == "tl.next":
-            out = _next(args[0], i.attr("strong"))
-        else:
-            out = _eval_op(IR_OPS[i.op], None, args)
-        values[i.result.name] = out
-    return values[program.blocks[0].root.name]
-
+from .traces import HEAD, N, evaluate_ir, reference
 
 LEAVES = st.sampled_from(["p", "q", "!p", "!q", "true"])
 SIDES = ["p", "!q", "true"]  # few left (or right) sides, so that stacks share them
@@ -96,4 +47,4 @@ def test_simplification_keeps_the_meaning(text):
     want = reference(spec_file.specs[0].body)
     program = run_pipeline(build_program(spec_file, "hz", "ltl"), "nnf,desugar,simplify",
                            verify_each=True)
-    np.testing.assert_array_equal(evaluate(program), want, err_msg=text)
+    np.testing.assert_array_equal(evaluate_ir(program), want, err_msg=text)
