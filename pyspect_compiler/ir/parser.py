@@ -12,9 +12,10 @@ from functools import cache
 from importlib import resources
 
 from lark import Lark, Token, Tree
-from lark.exceptions import UnexpectedInput
+from lark.exceptions import UnexpectedCharacters, UnexpectedInput
 
 from ..diagnostics import CompileError, Span
+from ..frontend.syntax import end_span
 from ..utils import postorder
 from .affine import Affine, Chain, Interval
 from .approx import Approx
@@ -38,10 +39,41 @@ def parse_program(text: str, file: str = "<ir>") -> Program:
     try:
         tree = _lark().parse(text, start="start")
     except UnexpectedInput as err:
-        span = Span(file, err.line, err.column, err.line, err.column + 1, text)
-        raise CompileError("malformed IR", span,
-                           hint="see pyspect_compiler/ir/printer.py for the textual form") from None
+        raise _syntax_error(err, text, file) from None
     return _Reader(file, text).program(tree)
+
+
+# the IR's named terminals in words (grammars/ir.lark); the others are their literal text
+_WORDS = {"VALUE": "a value (%name)", "OPNAME": "an op name", "NAME": "a name",
+          "NUMBER": "a number", "STRING": "a string", "FLAG": "true or false",
+          "CMP": "a comparison", "$END": "the end of the IR"}
+
+
+def _syntax_error(err: UnexpectedInput, text: str, file: str) -> CompileError:
+    """What the parser found, where, and what it would have taken there."""
+    if isinstance(err, UnexpectedCharacters):
+        found = f"character {text[err.pos_in_stream]!r}"
+        span = Span(file, err.line, err.column, err.line, err.column + 1, text)
+        names = err.allowed or set()
+    else:
+        token = getattr(err, "token", None)
+        at_end = token is None or token.type == "$END"
+        found = "end of the IR" if at_end else repr(str(token))
+        span = end_span(text, file) if at_end else Span(
+            file, token.line, token.column, token.end_line, token.end_column, text)
+        trial = getattr(err, "interactive_parser", None)
+        names = trial.accepts() if trial is not None else getattr(err, "expected", set())
+    wanted = sorted({_terminal_text(name) for name in names})
+    expected = wanted[0] if len(wanted) == 1 else "one of " + ", ".join(wanted)
+    return CompileError(f"malformed IR: unexpected {found}; expected {expected}", span,
+                        hint="see pyspect_compiler/ir/printer.py for the textual form")
+
+
+def _terminal_text(name: str) -> str:
+    if name in _WORDS:
+        return _WORDS[name]
+    pattern = _lark().get_terminal(name).pattern
+    return repr(pattern.value) if pattern.type == "str" else name.lower()
 
 
 class _Reader:

@@ -35,9 +35,21 @@ def test_unknown_op():
     assert e.message == "unknown op `frobnicate`" and e.span.col == 8
 
 
-def test_syntax_error_position():
+def test_syntax_error_says_what_it_found_and_wanted():
     e = error(program(f"%r = box x=[0, : {S}"))
-    assert (e.message, e.span.line, e.span.col) == ("malformed IR", 2, 18)
+    assert (e.message, e.span.line, e.span.col) == (
+        "malformed IR: unexpected ':'; expected one of '-', a number", 2, 18)
+
+
+def test_syntax_error_at_the_end_and_on_a_stray_character():
+    e = error(f"spec @s logic=ltl backend=hj {{\n  %r = universe : {S}\n")
+    assert (e.message, e.span.line, e.span.col) == (
+        "malformed IR: unexpected end of the IR; expected one of 'return', a value (%name)",
+        3, 1)
+    e = error(program(f"%r = universe : {S} ?"))
+    assert (e.message, e.span.line, e.span.col) == (
+        "malformed IR: unexpected character '?'; expected one of 'return', a value (%name)",
+        2, 38)
 
 
 def test_wrong_arity_is_a_verifier_error():
