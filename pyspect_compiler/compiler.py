@@ -113,12 +113,14 @@ class Compiled:
         """The feedback policy of one accepted spec, callable as policy(t, z, mode=None)
         -> (u, mode): the program realized keeping the nodes its mode machine reads
         (docs/semantics.md, "From the set to a controller"). Kept: a second call is free.
-        `max_memory` as in run()."""
+        `max_memory` as in run() (a kept policy allocates nothing more, so it is returned)."""
         from .synthesis import realize_policy
+        from .synthesis.policy import policy_spec
 
-        key = ("policy", spec)
+        limit = max_memory_bytes(max_memory, "policy")
+        key = ("policy", policy_spec(self, spec))  # policy() and policy("safe"): one policy
         if key not in self.kept:
-            self.kept[key] = realize_policy(self, spec, max_memory_bytes(max_memory, "policy"))
+            self.kept[key] = realize_policy(self, key[1], limit)
         return self.kept[key]
 
     def simulate(self, spec: str | None = None, *, start: Any = None,

@@ -73,17 +73,25 @@ def control(machine: ModeMachine, controller: NodeController, t: float, z: np.nd
     return decision.u, (decision.next_mode, decision.next_since)
 
 
+def policy_spec(compiled: Any, spec: str | None = None) -> str:
+    """The accepted spec a policy is for: `spec`, or the only accepted one (ValueError
+    when there are several); a CompileError for a rejected or unknown spec."""
+    from ..backends.execute import accepted_specs
+
+    names = accepted_specs(compiled, [spec] if spec else None)
+    if len(names) != 1:
+        raise ValueError(f"pick one spec for a policy: {', '.join(names)}")
+    return names[0]
+
+
 def realize_policy(compiled: Any, spec: str | None = None, max_memory: int | None = None,
                    progress: Callable[[int, int, int], None] | None = None) -> Policy:
     """Compile-realize-wrap: the policy of one accepted spec of `compiled`; refused, before
     anything is allocated, when the pre-flight estimate needs more than `max_memory` bytes
     (None: what the devices have). `progress(solve, done, total)` hears from long solves."""
-    from ..backends.execute import accepted_specs, emit, preflight  # the one emit path
+    from ..backends.execute import emit, preflight  # the one emit path
 
-    names = accepted_specs(compiled, [spec] if spec else None)
-    if len(names) != 1:
-        raise ValueError(f"pick one spec for a policy: {', '.join(names)}")
-    name = names[0]
+    name = policy_spec(compiled, spec)
     machine = build_machine(compiled.ir, name)
     preflight(compiled, [name], max_memory)
     start = time.perf_counter()

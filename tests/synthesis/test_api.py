@@ -3,6 +3,7 @@
 import numpy as np
 import pytest
 
+from pyspect_compiler import CompileError
 from pyspect_compiler.compiler import compile_spec
 from pyspect_compiler.synthesis import Policy
 
@@ -23,6 +24,14 @@ def test_result_policy_is_the_compiled_policy(compiled):
     us, (modes, since) = policy(0.0, np.array([[45.0, 3.0], [-45.0, -3.0]]))
     assert us.shape == (2, 1) and us[1, 0] > 0 and modes.tolist() == [mode[0]] * 2
     assert since.tolist() == [0.0, 0.0]
+
+
+def test_the_only_spec_and_its_name_are_one_policy(compiled):
+    """compiled has one spec: policy() is policy("safe"), realized once; a bad size is
+    refused even when the policy is kept."""
+    assert compiled.policy() is compiled.policy("safe")
+    with pytest.raises(CompileError, match="max_memory: expected a size like 2G"):
+        compiled.policy(max_memory="lots")
 
 
 def test_simulate_mirrors_the_cli(compiled):
