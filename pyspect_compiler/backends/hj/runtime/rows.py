@@ -21,7 +21,8 @@ cells or a tenth of the row only adds work, so those keep their width.
 Padding must happen before the step loop: a tube constraint is padded once
 (timefn.as_time_fn), and a solve whose constraint or target is a function of t (a
 moving predicate, padded inside every step, where the padding's select kept LLVM from
-vectorizing the step at all: 4.6x slower) keeps the grid's rows.
+vectorizing the step at all: G F p on 91x91 took 40 ms so, 5.7 ms with the tube padded
+once) keeps the grid's rows.
 
 The extra cells hold junk that nothing real reads: the ghost select of the last grid
 column (Grid.shifted, by the grid's own length) replaces the one read that would
@@ -50,7 +51,7 @@ def step_width(n: int) -> int:
 
 
 class Rows:
-    """Moves values between the grid's rows (n cells) and the stepping rows (width)."""
+    """The grid's rows (n cells) and the rows the steps run on (width >= n)."""
 
     def __init__(self, n: int, width: int) -> None:
         self.n, self.width = n, width
@@ -59,7 +60,7 @@ class Rows:
         """Rows of the grid's own width."""
         return Rows(self.n, self.n)
 
-    def widen(self, value):
+    def widen(self, value: jax.Array | float) -> jax.Array | float:
         """A grid array (or a number, or an array constant along the rows) on the stepping
         rows: the last cell repeated into the extra ones, so the junk starts finite."""
         if self.width == self.n or jnp.ndim(value) < 2 or jnp.shape(value)[-1] != self.n:

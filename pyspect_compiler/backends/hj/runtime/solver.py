@@ -18,6 +18,7 @@ import jax.numpy as jnp
 from jax import lax
 
 from .integrators import Buffers, tvd_rk
+from .rows import Rows
 from .schemes import GHOSTS, from_slopes
 from .sets import intersect
 from .timefn import TimeFn, as_time_fn, is_static
@@ -53,7 +54,7 @@ def within_box(ctx, constraint):
     return intersect(ctx, constraint, ctx.cast(reduce(jnp.maximum, walls)))
 
 
-def spatial_rhs(ctx, rows=None) -> Callable:
+def spatial_rhs(ctx, rows: Rows | None = None) -> Callable:
     """dV/dtau = H(z, p_mean) + sum_i alpha_i (p_i^+ - p_i^-) / 2  (Lax-Friedrichs).
 
     `rows` (ctx.rows): for V on those stepping rows rather than on the grid's."""

@@ -25,6 +25,8 @@ import jax
 import jax.numpy as jnp
 from jax import lax
 
+from .rows import Rows
+
 
 class TimeFn:
     """A set's implicit function at time t, `fn(t)`, and its bounds over a time span."""
@@ -66,7 +68,7 @@ def interpolate(ctx, tube) -> Callable:
     return at
 
 
-def as_time_fn(ctx, value, rows=None) -> TimeFn:
+def as_time_fn(ctx, value, rows: Rows | None = None) -> TimeFn:
     """Any set value as a TimeFn (a tube within one sample interval is linear in t).
     `rows` (rows.py): a tube is read on those stepping rows, padded once, here."""
     if isinstance(value, TimeFn):
