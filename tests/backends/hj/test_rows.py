@@ -12,6 +12,8 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 import pytest
+from hypothesis import given
+from hypothesis import strategies as st
 
 from pyspect_compiler.backends.hj import runtime as rt
 from pyspect_compiler.backends.hj.runtime.integrators import Buffers
@@ -156,3 +158,9 @@ def test_only_first_order_float32_2d_grids_step_on_wider_rows():
     with jax.enable_x64(True):  # else the float64 context turns x64 on for every later test
         assert width(double_integrator(), (31, 31), accuracy="first", dtype="float64") == 31
     assert width(integrator_1d(), (31,), accuracy="first") == 31
+
+
+@given(st.integers(min_value=3, max_value=4096))
+def test_a_wider_row_is_one_cell_past_whole_vectors_and_a_few_cells_more(n):
+    width = step_width(n)
+    assert width == n or (width % 16 == 1 and 0 < width - n <= min(6, n // 10) and n < 128)
