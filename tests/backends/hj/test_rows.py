@@ -49,13 +49,15 @@ def _program(c):
     }
 
 
-def _context(params=None) -> rt.HJContext:
-    return rt.HJContext(double_integrator(), 8.0, (31, 31), accuracy="first",
-                        integrator="rk1", time_samples=5, params=params)
+def _context(params=None, accuracy: str = "first") -> rt.HJContext:
+    return rt.HJContext(double_integrator(), 8.0, (31, 31), accuracy=accuracy,
+                        integrator="rk1" if accuracy == "first" else "rk3", time_samples=5,
+                        params=params)
 
 
-def _solve(params=None):
-    return {name: r.tube for name, r in rt.realize(_context(params), _program).items()}
+def _solve(params=None, accuracy: str = "first"):
+    ctx = _context(params, accuracy)
+    return {name: r.tube for name, r in rt.realize(ctx, _program).items()}
 
 
 def _grid_width_rows(monkeypatch):
@@ -73,6 +75,19 @@ def test_wider_rows_give_the_grids_values(monkeypatch, params):
         np.testing.assert_array_equal(wide[name], plain[name], err_msg=name)
 
 
+@pytest.mark.parametrize("accuracy", ["eno2", "weno3", "weno5"])
+def test_wider_stencils_on_wider_rows_give_the_grids_values(monkeypatch, accuracy):
+    """Not in place: the slopes (Grid.slopes) run over the wider rows, their ghost slopes
+    written at the grid's end."""
+    assert not _context(None, accuracy).steps_in_place
+    assert _context(None, accuracy).rows.width == 33
+    wide = _solve(None, accuracy)
+    _grid_width_rows(monkeypatch)
+    plain = _solve(None, accuracy)
+    for name in plain:
+        np.testing.assert_array_equal(wide[name], plain[name], err_msg=name)
+
+
 def _turning(open_x: bool) -> HJSystem:
     """x' = cos(h), h' = u: h, the rows' axis, is periodic (its ends wrap); x open or not."""
     return HJSystem(
@@ -85,10 +100,11 @@ def _turning(open_x: bool) -> HJSystem:
         open_axes=(open_x, False))
 
 
-@pytest.mark.parametrize("open_x", [False, True])
-def test_a_periodic_row_axis_wraps_at_the_grids_end(monkeypatch, open_x):
+@pytest.mark.parametrize("open_x, accuracy", [(False, "first"), (True, "first"),
+                                              (False, "weno5"), (True, "weno5")])
+def test_a_periodic_row_axis_wraps_at_the_grids_end(monkeypatch, open_x, accuracy):
     def solve():
-        ctx = rt.HJContext(_turning(open_x), 2.0, (21, 31), accuracy="first",
+        ctx = rt.HJContext(_turning(open_x), 2.0, (21, 31), accuracy=accuracy,
                            integrator="rk1", time_samples=3)
         return rt.realize(ctx, lambda c: {
             "G": rt.rci(c, rt.box(c, {"x": (-1.5, 1.5)})),
@@ -102,19 +118,23 @@ def test_a_periodic_row_axis_wraps_at_the_grids_end(monkeypatch, open_x):
         np.testing.assert_array_equal(wide[name].tube, plain[name].tube, err_msg=name)
 
 
-def test_nothing_reads_the_extra_cells(monkeypatch):
+@pytest.mark.parametrize("accuracy", ["first", "weno5"])  # in place, and not
+def test_nothing_reads_the_extra_cells(monkeypatch, accuracy):
     """NaN in every extra cell at the start of each solve changes no grid value."""
-    plain = _solve()
+    plain = _solve(None, accuracy)
     hold = Buffers.hold
 
     def hold_nan(self, v):
         held = hold(self, v)
         if self.width == self.shape[-1]:
             return held
-        return tuple(buffer.at[..., self.shape[-1]:].set(jnp.nan) for buffer in held)
+        n = self.shape[-1]
+        if not self.in_place:
+            return held.at[..., n:].set(jnp.nan)
+        return tuple(buffer.at[..., n:].set(jnp.nan) for buffer in held)
 
     monkeypatch.setattr(Buffers, "hold", hold_nan)
-    poisoned = _solve()
+    poisoned = _solve(None, accuracy)
     for name in plain:
         assert np.all(np.isfinite(poisoned[name])), name
         np.testing.assert_array_equal(poisoned[name], plain[name], err_msg=name)
@@ -149,12 +169,12 @@ def test_which_solves_step_on_wider_rows(monkeypatch, constraint, width):
     assert widths[-1] == width
 
 
-def test_only_first_order_float32_2d_grids_step_on_wider_rows():
+def test_only_float32_2d_grids_step_on_wider_rows():
     def width(system, grid, **options):
         return rt.HJContext(system, 1.0, grid, integrator="rk1", **options).rows.width
 
     assert width(double_integrator(), (31, 31), accuracy="first") == 33
-    assert width(double_integrator(), (31, 31), accuracy="weno5") == 31    # Grid.slopes
+    assert width(double_integrator(), (31, 31), accuracy="weno5") == 33
     with jax.enable_x64(True):  # else the float64 context turns x64 on for every later test
         assert width(double_integrator(), (31, 31), accuracy="first", dtype="float64") == 31
     assert width(integrator_1d(), (31,), accuracy="first") == 31

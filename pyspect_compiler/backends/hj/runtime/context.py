@@ -101,11 +101,11 @@ class HJContext:
     @property
     def rows(self) -> Rows:
         """The rows the time steps run on (rows.py): a few cells wider than the grid's
-        where that vectorizes the in-place first-order step (float32, two axes; the wider
-        stencils read V through Grid.slopes, which works on the grid's rows only)."""
+        where that vectorizes the step (float32, two axes, one CPU device; a grid split
+        over devices keeps its rows, the split being by the grid's shape)."""
         n = self.grid.shape[-1]
-        wide = (self.steps_in_place and self.accuracy == "first" and self.grid.ndim == 2
-                and self.dtype == "float32")
+        wide = (self.grid.ndim == 2 and self.dtype == "float32" and self.layout.count == 1
+                and self.layout.devices[0].platform == "cpu")
         return Rows(n, step_width(n) if wide else n)
 
     def placed(self) -> tuple:

@@ -133,19 +133,25 @@ class Grid:
         (91x91 WENO5: 93 us a step, against 113 computing all four ghosts at every slope
         and selecting); False along an axis split over devices, where a select on the
         index needs no more than the halo and an update in place might gather the axis.
+        On the wider rows of rows.py the slopes run on over the extra cells, and the
+        ghost slopes are still those of the grid's end, written over the first of them.
         """
-        if self.periodic[axis]:
-            return jnp.diff(self.pad(values, axis, width), axis=values.ndim - self.ndim + axis) \
-                * (1.0 / self.spacing[axis])
         n, inverse = self.shape[axis], 1.0 / self.spacing[axis]
         ax = values.ndim - self.ndim + axis
+        length = values.shape[ax]  # n, or more on the wider rows of rows.py (extra cells last)
 
         def rows(start: int, stop: int):
             return lax.slice_in_dim(values, start, stop, axis=ax)
 
+        if self.periodic[axis]:  # the wrap follows the grid's last point, the extra cells it
+            line = self.pad(rows(0, n), axis, width)
+            if length > n:
+                line = jnp.concatenate([line, rows(n, length)], axis=ax)
+            return jnp.diff(line, axis=ax) * inverse
+
         first, second, last, before = rows(0, 1), rows(1, 2), rows(n - 1, n), rows(n - 2, n - 1)
         # slope j joins padded points j and j + 1; on slabs, j counts from either end
-        index = _line(width if slabs else n - 1 + 2 * width, ax, values.ndim, values.dtype)
+        index = _line(width if slabs else length - 1 + 2 * width, ax, values.ndim, values.dtype)
         head = width - index                  # cells before the first point, slope's left end
         tail = index + 1 - (0 if slabs else n + width - 1)  # after the last point, right end
         head_slope = (jnp.where(head > 1, self.ghost(first, second, head - 1, axis), first)
@@ -155,8 +161,8 @@ class Grid:
             * inverse
         config = [(0, 0, 0)] * values.ndim
         config[ax] = (width, width, 0)
-        inner = lax.pad((rows(1, n) - rows(0, n - 1)) * inverse, jnp.zeros((), values.dtype),
-                        config)
+        inner = lax.pad((rows(1, length) - rows(0, length - 1)) * inverse,
+                        jnp.zeros((), values.dtype), config)
         if not slabs:
             return jnp.where(head > 0, head_slope, jnp.where(tail > 0, tail_slope, inner))
         start = [0] * values.ndim

@@ -73,10 +73,11 @@ class Buffers:
         self.width = shape[-1] if width is None else width
 
     def hold(self, v):
-        """V as the steps hold it: V, or the two buffers (V in the first)."""
-        if not self.in_place:
-            return v
+        """V as the steps hold it: V (on the wider rows), or the two buffers (V in the
+        first)."""
         spare = [(0, 0)] * (v.ndim - 1) + [(0, self.width - self.shape[-1])]
+        if not self.in_place:
+            return v if self.width == self.shape[-1] else jnp.pad(v, spare, mode="edge")
         spare[0] = (0, spare[0][1] + 1)  # the spare row (on a 1-D grid, a spare cell)
         held = jnp.pad(v, spare, mode="edge")
         return held, held
@@ -84,7 +85,7 @@ class Buffers:
     def value(self, held):
         """The grid's V from what the steps hold."""
         if not self.in_place:
-            return held
+            return held[..., :self.shape[-1]]
         return held[0][:self.shape[0]][..., :self.shape[-1]]
 
     def run(self, substep: Callable, steps, held):

@@ -16,7 +16,11 @@ bench/roofline.py, the double integrator):
 
 (right of the bar the wider rows were slower: those grids keep their width).
 Rows of 128 and more vectorize well as they are, and padding by more than a few
-cells or a tenth of the row only adds work, so those keep their width.
+cells or a tenth of the row only adds work, so those keep their width. The WENO5
+stage kernels gain too, less: a 91x91 RK3 step took 108 us on rows of 91 and 91 us
+on rows of 97 (the median of four runs each; the main kernel goes from 8 to 16
+lanes), and Grid.slopes writes the ghost slopes at the grid's end, before the
+extra cells.
 
 Padding must happen before the step loop: a tube constraint is padded once
 (timefn.as_time_fn), and a solve whose constraint or target is a function of t (a
@@ -24,9 +28,10 @@ moving predicate, padded inside every step, where the padding's select kept LLVM
 vectorizing the step at all: G F p on 91x91 took 40 ms so, 5.7 ms with the tube padded
 once) keeps the grid's rows.
 
-The extra cells hold junk that nothing real reads: the ghost select of the last grid
-column (Grid.shifted, by the grid's own length) replaces the one read that would
-reach them, and a select does not carry a NaN from the branch it drops.
+The extra cells hold junk that nothing real reads: at first order the ghost select of
+the last grid column (Grid.shifted, by the grid's own length) replaces the one read
+that would reach them, and a select does not carry a NaN from the branch it drops;
+the wider stencils read the ghost slopes written over the first slopes past the end.
 """
 
 from __future__ import annotations

@@ -90,7 +90,7 @@ def _derivatives(grid, v, axis: int, scheme: str, width: int, slabs: bool = True
         inverse = 1.0 / grid.spacing[axis]
         return ((v - grid.shifted(v, axis, -1)) * inverse,
                 (grid.shifted(v, axis, 1) - v) * inverse)
-    return from_slopes(scheme, grid.slopes(v, axis, width, slabs), axis, grid.shape[axis])
+    return from_slopes(scheme, grid.slopes(v, axis, width, slabs), axis, v.shape[axis])
 
 
 def _backward(ctx, impose: Callable, constraint, target=None):
