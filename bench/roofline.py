@@ -44,7 +44,8 @@ def copy_bandwidth(megabytes: int = 64, repeats: int = 7) -> float:
 
 def _step_loop(ctx: rt.HJContext, steps: int):
     """`steps` of the solver's update (TVD-RK step, then max with the constraint), looped
-    as the solver loops them (in place where it steps in place, integrators.repeat)."""
+    as the solver loops them (on its rows, in place where it steps in place:
+    integrators.Buffers)."""
     rows = ctx.rows
     step, rhs, dt = tvd_rk(ctx.integrator), spatial_rhs(ctx, rows), ctx.dt
 

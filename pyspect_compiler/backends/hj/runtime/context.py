@@ -88,15 +88,19 @@ class HJContext:
 
     @property
     def steps_in_place(self) -> bool:
-        """Whether time steps write into spare buffers in place (integrators.repeat), which
+        """Whether time steps write into spare buffers in place (integrators.Buffers), which
         keeps XLA from splitting the step over threads: where that was measured faster, on
         one CPU device, at first order, on a grid of one or two axes (the 2-core machine of
         the benchmarks: 361x361 0.16 s against 0.32 s). Elsewhere the split step is faster:
         WENO5 is many fusions, and in place its last one runs alone (361x361 3.8 s against
         2.6 s); in 3-D and 4-D the in-place kernel is slower (121x121x81 first order 0.84 s
         against 0.59 s, the 4-D overtaking grid 101x11x13x31 4.1 s against 2.2 s)."""
-        return (self.accuracy == "first" and self.grid.ndim <= 2 and self.layout.count == 1
-                and self.layout.devices[0].platform == "cpu")
+        return self.accuracy == "first" and self.grid.ndim <= 2 and self._on_one_cpu
+
+    @property
+    def _on_one_cpu(self) -> bool:
+        """The whole grid on one CPU device: where the step-layout choices were measured."""
+        return self.layout.count == 1 and self.layout.devices[0].platform == "cpu"
 
     @property
     def rows(self) -> Rows:
@@ -104,8 +108,7 @@ class HJContext:
         where that vectorizes the step (float32, two axes, one CPU device; a grid split
         over devices keeps its rows, the split being by the grid's shape)."""
         n = self.grid.shape[-1]
-        wide = (self.grid.ndim == 2 and self.dtype == "float32" and self.layout.count == 1
-                and self.layout.devices[0].platform == "cpu")
+        wide = self.grid.ndim == 2 and self.dtype == "float32" and self._on_one_cpu
         return Rows(n, step_width(n) if wide else n)
 
     def placed(self) -> tuple:
