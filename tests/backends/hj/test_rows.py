@@ -30,7 +30,18 @@ from .systems import double_integrator, integrator_1d
     (128, 128), (241, 241), (361, 361),  # long rows keep their width
 ])
 def test_step_width(n, width):
-    assert step_width(n) == width
+    assert step_width(n) == width == step_width(n, "first")
+
+
+@pytest.mark.parametrize("n, width", [
+    (31, 32), (45, 48), (79, 80), (91, 96), (121, 128), (151, 160), (361, 368), (721, 736),
+    (32, 32), (96, 96),                  # whole vectors already
+    (57, 57), (101, 101), (113, 113),    # padding would add more than a tenth of the row
+    (9, 9),
+])
+@pytest.mark.parametrize("accuracy", ["eno2", "weno3", "weno5"])
+def test_the_wider_stencils_step_on_whole_vectors(n, width, accuracy):
+    assert step_width(n, accuracy) == width
 
 
 def _program(c):
@@ -80,7 +91,7 @@ def test_wider_stencils_on_wider_rows_give_the_grids_values(monkeypatch, accurac
     """Not in place: the slopes (Grid.slopes) run over the wider rows, their ghost slopes
     written at the grid's end."""
     assert not _context(None, accuracy).steps_in_place
-    assert _context(None, accuracy).rows.width == 33
+    assert _context(None, accuracy).rows.width == 32
     wide = _solve(None, accuracy)
     _grid_width_rows(monkeypatch)
     plain = _solve(None, accuracy)
@@ -110,7 +121,8 @@ def test_a_periodic_row_axis_wraps_at_the_grids_end(monkeypatch, open_x, accurac
             "G": rt.rci(c, rt.box(c, {"x": (-1.5, 1.5)})),
             "F": rt.reach(c, rt.box(c, {"x": (-0.3, 0.3), "h": (0.0, 1.0)}), rt.universe(c))})
 
-    assert rt.HJContext(_turning(open_x), 2.0, (21, 31), accuracy="first").rows.width == 33
+    assert rt.HJContext(_turning(open_x), 2.0, (21, 31),
+                        accuracy=accuracy).rows.width == (33 if accuracy == "first" else 32)
     wide = solve()
     _grid_width_rows(monkeypatch)
     plain = solve()
@@ -174,7 +186,7 @@ def test_only_float32_2d_grids_step_on_wider_rows():
         return rt.HJContext(system, 1.0, grid, integrator="rk1", **options).rows.width
 
     assert width(double_integrator(), (31, 31), accuracy="first") == 33
-    assert width(double_integrator(), (31, 31), accuracy="weno5") == 33
+    assert width(double_integrator(), (31, 31), accuracy="weno5") == 32
     with jax.enable_x64(True):  # else the float64 context turns x64 on for every later test
         assert width(double_integrator(), (31, 31), accuracy="first", dtype="float64") == 31
     assert width(integrator_1d(), (31,), accuracy="first") == 31
@@ -184,3 +196,10 @@ def test_only_float32_2d_grids_step_on_wider_rows():
 def test_a_wider_row_is_one_cell_past_whole_vectors_and_a_few_cells_more(n):
     width = step_width(n)
     assert width == n or (width % 16 == 1 and 0 < width - n <= min(6, n // 10) and n < 128)
+
+
+@given(st.integers(min_value=3, max_value=4096), st.sampled_from(["eno2", "weno3", "weno5"]))
+def test_a_wider_stencils_row_is_whole_vectors_at_most_a_tenth_wider(n, accuracy):
+    width = step_width(n, accuracy)
+    assert width == n or (width % 16 == 0 and 0 < width - n <= n // 10)
+    assert width > n or n % 16 == 0 or n + (-n) % 16 - n > n // 10

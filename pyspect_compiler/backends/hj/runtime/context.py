@@ -109,7 +109,7 @@ class HJContext:
         over devices keeps its rows, the split being by the grid's shape)."""
         n = self.grid.shape[-1]
         wide = self.grid.ndim == 2 and self.dtype == "float32" and self._on_one_cpu
-        return Rows(n, step_width(n) if wide else n)
+        return Rows(n, step_width(n, self.accuracy) if wide else n)
 
     def placed(self) -> tuple:
         """(grid axes, time samples) as program inputs on the devices, placed on the first

@@ -16,11 +16,25 @@ bench/roofline.py, the double integrator):
 
 (right of the bar the wider rows were slower: those grids keep their width).
 Rows of 128 and more vectorize well as they are, and padding by more than a few
-cells or a tenth of the row only adds work, so those keep their width. The WENO5
-stage kernels gain too, less: a 91x91 RK3 step took 108 us on rows of 91 and 91 us
-on rows of 97 (the median of four runs each; the main kernel goes from 8 to 16
-lanes), and Grid.slopes writes the ghost slopes at the grid's end, before the
-extra cells.
+cells or a tenth of the row only adds work, so those keep their width.
+
+The wider stencils (ENO2, WENO3, WENO5) want a different width: their stage kernel
+reads slopes that already hold the ghost slopes (Grid.slopes), so no first cell is
+peeled, and rows of whole vectors run fastest, at any length. Microseconds a WENO5
+RK3 step (the same loop, two threads as the benchmarks run; Grid.slopes writes the
+ghost slopes at the grid's end, before the extra cells):
+
+    grid n x n, n            31    79    91   121   151   361 |  57   113   181   241   721
+    rows of n, us a step   28.3  85.9  92.7   125   243   879 |  45   106   336   381  3342
+    whole vectors, us      24.1  64.2  79.3   115   197   813 |  46   107   338   376  3152
+    their width              32    80    96   128   160   368 |  64   128   192   256   736
+
+(right of the bar, no gain: 181, 241 and 721 are padded, and cost nothing for it; 57
+and 113, padded by more than a tenth of the row, ran slower, so the rule keeps their
+width; 101 -> 112, 3 % faster, falls just outside it). Whole solves
+move the same way: 91x91 WENO5 `G p` 46 -> 41 ms, 79x79 40 -> 31 ms, 61x61 19 -> 16
+ms, and ENO2 and WENO3 on 91x91 gain 7-13 % (rows of 97, one past whole vectors, are
+between the two).
 
 Padding must happen before the step loop: a tube constraint is padded once
 (timefn.as_time_fn), and a solve whose constraint or target is a function of t (a
@@ -46,9 +60,15 @@ MOST_EXTRA = 6      # and at most a tenth of the row: more padding costs what it
 SHORT = 128         # rows at least this long vectorize well unpadded
 
 
-def step_width(n: int) -> int:
-    """The row width to step a minor axis of n points on: n, or the next width of one
-    cell plus whole vectors when that adds at most MOST_EXTRA cells and a tenth of n."""
+def step_width(n: int, accuracy: str = "first") -> int:
+    """The row width to step a minor axis of n points on, at `accuracy` (a scheme name).
+
+    First order: n, or the next width of one cell plus whole vectors when that adds at
+    most MOST_EXTRA cells and a tenth of n (rows shorter than SHORT). The wider stencils:
+    n, or the next whole number of vectors when that adds at most a tenth of n."""
+    if accuracy != "first":
+        wide = n + (-n) % LANES
+        return wide if wide - n <= n // 10 else n
     if n >= SHORT:
         return n
     wide = n + (1 - n) % LANES
