@@ -46,6 +46,27 @@ def test_linear_data_gives_the_exact_slope_with_every_scheme():
             np.testing.assert_allclose(d, 2.5, rtol=1e-5)
 
 
+@pytest.mark.parametrize("scheme", ["weno3", "weno5"])
+@pytest.mark.parametrize("scale", [0.0, 2.0 ** -40, 1.0, 3.0, 1e15])
+def test_weno_weights_are_finite_and_scale_free_from_flat_to_huge_data(scheme, scale):
+    """float32: the weights normalise the smoothness indicators by a power of two and
+    divide once for both sides, so a flat V (every indicator zero), kinks (some zero, some
+    not) and tiny or huge values give finite derivatives, `scale` times those of V (a
+    periodic axis: its ghost cells wrap, where a wall's would not scale with V)."""
+    grid = Grid.over_box(("z",), (0.0,), (2 * np.pi,), (48,), (True,), "float32")
+    z = grid.axes[0]
+    shape = np.abs(np.sin(z)) + 0.3 * np.cos(2 * z)
+
+    def derivatives(values):
+        padded = grid.pad(values.astype(np.float32), 0, GHOSTS[scheme])
+        return np.asarray(one_sided(scheme, padded, grid.spacing[0], 0, 48))
+
+    unit, scaled = derivatives(shape), derivatives(np.float32(scale) * shape)
+    assert np.all(np.isfinite(scaled))
+    np.testing.assert_allclose(scaled, np.float32(scale) * unit, rtol=1e-4,
+                               atol=1e-5 * scale)
+
+
 def test_ghost_cells_outside_the_box_are_outside_every_set():
     grid = Grid.over_box(("z",), (-1.0,), (1.0,), (11,), (False,), "float32")
     padded = np.asarray(grid.pad(np.full(11, -3.0, dtype=np.float32), 0, 3))

@@ -67,7 +67,7 @@ def _weno3_side(v1, v2, v3):
     q0 = 1.5 * v2 - 0.5 * v1
     q1 = 0.5 * (v2 + v3)
     b0, b1 = (v2 - v1) ** 2, (v3 - v2) ** 2
-    scale = 1.0 / (b0 + b1 + _TINY)
+    scale = _power_of_two_inverse(b0 + b1 + _TINY)
     s0, s1 = (b0 * scale + _EPS) ** 2, (b1 * scale + _EPS) ** 2
     # weights gamma_k / s_k normalised, written with one division
     w0 = s1 / (s1 + 2.0 * s0)
@@ -84,7 +84,9 @@ def _weno5(diffs, axis: int, n: int):
     """
     windows = n + 3  # j = -3 .. n-1
     w0, w1, w2 = (lax.slice_in_dim(diffs, k, k + windows, axis=axis) for k in range(3))
-    curvature = 13.0 / 12.0 * (w0 - 2.0 * w1 + w2) ** 2
+    # _TINY in every indicator: where all three vanish (V linear) they still sum to a
+    # normal number, so the scaled indicators below always sum to [1, 2)
+    curvature = 13.0 / 12.0 * (w0 - 2.0 * w1 + w2) ** 2 + _TINY
     smooth_rising = curvature + 0.25 * (w0 - 4.0 * w1 + 3.0 * w2) ** 2
     smooth_middle = curvature + 0.25 * (w0 - w2) ** 2
     smooth_falling = curvature + 0.25 * (3.0 * w0 - 4.0 * w1 + w2) ** 2
@@ -98,31 +100,49 @@ def _weno5(diffs, axis: int, n: int):
     def at(arr, k: int):  # the window that starts at slope D_{i+k}
         return lax.slice_in_dim(arr, 3 + k, 3 + k + n, axis=axis)
 
-    left = _weno5_weights(
+    num_l, den_l = _weno5_weights(
         (at(extrapolate_up, -3), at(towards_middle, -2), at(towards_last, -1)),
         (at(smooth_rising, -3), at(smooth_middle, -2), at(smooth_falling, -1)))
-    right = _weno5_weights(
+    num_r, den_r = _weno5_weights(
         (at(extrapolate_down, 0), at(towards_last, -1), at(towards_middle, -2)),
         (at(smooth_falling, 0), at(smooth_middle, -1), at(smooth_rising, -2)))
-    return left, right
+    # One division for both sides: a division costs a step as much as a dozen products
+    # (91x91 WENO5: 73 -> 71 us a step). The product cannot leave float32's range: each
+    # denominator lies in [1e-13, 16] (scaled indicators that sum to [1, 2), eps 1e-6).
+    both = 1.0 / (den_l * den_r)
+    return num_l * den_r * both, num_r * den_l * both
 
 
 def _weno5_weights(candidates, indicators):
     q0, q1, q2 = candidates
     b0, b1, b2 = indicators
-    # Normalise the indicators by their sum first, so that the one-division
-    # form of the weights gamma_k / (eps + b_k)^2 cannot overflow float32.
-    scale = 1.0 / (b0 + b1 + b2 + _TINY)
+    # Normalise the indicators by their sum first (to within a factor of two, by its
+    # power of two), so that the product form of the weights gamma_k / (eps + b_k)^2
+    # can neither overflow nor underflow float32.
+    scale = _power_of_two_inverse(b0 + b1 + b2)
     s0 = (b0 * scale + _EPS) ** 2
     s1 = (b1 * scale + _EPS) ** 2
     s2 = (b2 * scale + _EPS) ** 2
     a0, a1, a2 = 0.1 * s1 * s2, 0.6 * s0 * s2, 0.3 * s0 * s1
-    # A product with the reciprocal, not a division, at the root: XLA's CPU fusion keeps a
-    # division (an "expensive" op) out of a consumer that reads its value twice, as the
-    # Hamiltonian and the dissipation read each side, so the four one-sided kernels of a
-    # stage were four more passes; now a stage is its slopes and one kernel, and the
-    # windows the two sides share are computed once (361x361 WENO5: 1.42 -> 0.90 ms a step).
-    return (a0 * q0 + a1 * q1 + a2 * q2) * (1.0 / (a0 + a1 + a2))
+    # (numerator, denominator): _weno5 divides, by a product with one reciprocal. XLA's
+    # CPU fusion keeps a division (an "expensive" op) out of a consumer that reads its
+    # value twice, as the Hamiltonian and the dissipation read each side, so the four
+    # one-sided kernels of a stage were four more passes; now a stage is its slopes and
+    # one kernel, and the windows the two sides share are computed once (361x361 WENO5:
+    # 1.42 -> 0.90 ms a step).
+    return a0 * q0 + a1 * q1 + a2 * q2, a0 + a1 + a2
+
+
+def _power_of_two_inverse(x):
+    """2^-e for positive normal x in [2^e, 2^(e+1)): the inverse of x to within a factor
+    of two, exact, from x's exponent bits (no division: on 91x91 WENO5 the four divisions
+    a point it saves were 5 % of a step). 0 for x >= 2^emax, where 2^-e is subnormal."""
+    info = jnp.finfo(x.dtype)
+    bias, mantissa = info.maxexp - 1, info.nmant
+    ints = jnp.int32 if info.bits == 32 else jnp.int64
+    exponent = lax.bitcast_convert_type(x, ints) & ((2 * bias + 1) << mantissa)
+    return lax.bitcast_convert_type(jnp.asarray((2 * bias) << mantissa, ints) - exponent,
+                                    x.dtype)
 
 
 _SCHEMES = {"first": _first, "eno2": _eno2, "weno3": _weno3}
