@@ -21,7 +21,8 @@ cells or a tenth of the row only adds work, so those keep their width.
 The wider stencils (ENO2, WENO3, WENO5) want a different width: their stage kernel
 reads slopes that already hold the ghost slopes (Grid.slopes), so no first cell is
 peeled, and rows of whole vectors run fastest, at any length. Microseconds a WENO5
-RK3 step (the same loop, two threads as the benchmarks run; Grid.slopes writes the
+RK3 step (the same loop, two threads as the benchmarks run, measured before the
+one-division weights of schemes.py took a further 8 % off; Grid.slopes writes the
 ghost slopes at the grid's end, before the extra cells):
 
     grid n x n, n            31    79    91   121   151   361 |  57   113   181   241   721
