@@ -5,6 +5,7 @@ from __future__ import annotations
 import itertools
 
 import jax
+import jax.numpy as jnp
 import numpy as np
 import pytest
 from hypothesis import given, settings
@@ -13,7 +14,7 @@ from hypothesis import strategies as st
 from pyspect_compiler.backends.hj.runtime.grid import Grid
 from pyspect_compiler.backends.hj.runtime.hamiltonian import build_hamiltonian
 from pyspect_compiler.backends.hj.runtime.integrators import cfl_substeps
-from pyspect_compiler.backends.hj.runtime.schemes import GHOSTS, one_sided
+from pyspect_compiler.backends.hj.runtime.schemes import GHOSTS, _weno5_weights, one_sided
 from pyspect_compiler.dynamics.model import HJSystem
 
 from .systems import double_integrator
@@ -65,6 +66,18 @@ def test_weno_weights_are_finite_and_scale_free_from_flat_to_huge_data(scheme, s
     assert np.all(np.isfinite(scaled))
     np.testing.assert_allclose(scaled, np.float32(scale) * unit, rtol=1e-4,
                                atol=1e-5 * scale)
+
+
+@settings(max_examples=300, deadline=None)
+@given(st.lists(st.one_of(st.just(0.0), st.floats(0.0, 1e30),
+                          st.floats(0.0, 1e-20)), min_size=3, max_size=3))
+def test_a_weno5_denominator_stays_where_one_shared_division_is_safe(raw):
+    """The two sides of a point share one reciprocal, of the product of their weight
+    denominators: each lies in [4e-14, 16] for any indicators (floored at 1e-30, as
+    _weno5 makes them), so the product is a normal float32."""
+    b = [np.float32(x) + np.float32(1e-30) for x in raw]
+    _, den = _weno5_weights((np.float32(1.0),) * 3, tuple(jnp.asarray(x) for x in b))
+    assert 4e-14 <= float(den) <= 16.0, (raw, float(den))
 
 
 def test_ghost_cells_outside_the_box_are_outside_every_set():

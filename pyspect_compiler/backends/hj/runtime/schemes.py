@@ -108,7 +108,7 @@ def _weno5(diffs, axis: int, n: int):
         (at(smooth_falling, 0), at(smooth_middle, -1), at(smooth_rising, -2)))
     # One division for both sides: a division costs a step as much as a dozen products
     # (91x91 WENO5: 73 -> 71 us a step). The product cannot leave float32's range: each
-    # denominator lies in [1e-13, 16] (scaled indicators that sum to [1, 2), eps 1e-6).
+    # denominator lies in [4e-14, 16] (scaled indicators that sum to [1, 2), eps 1e-6).
     both = 1.0 / (den_l * den_r)
     return num_l * den_r * both, num_r * den_l * both
 
@@ -136,7 +136,7 @@ def _weno5_weights(candidates, indicators):
 def _power_of_two_inverse(x):
     """2^-e for positive normal x in [2^e, 2^(e+1)): the inverse of x to within a factor
     of two, exact, from x's exponent bits (no division: on 91x91 WENO5 the four divisions
-    a point it saves were 5 % of a step). 0 for x >= 2^emax, where 2^-e is subnormal."""
+    a point it saves were 5 % of a step). 0 for x >= 2^bias, where 2^-e is subnormal."""
     info = jnp.finfo(x.dtype)
     bias, mantissa = info.maxexp - 1, info.nmant
     ints = jnp.int32 if info.bits == 32 else jnp.int64
