@@ -18,7 +18,7 @@ from .grid import Grid
 from .hamiltonian import build_hamiltonian
 from .integrators import INTEGRATORS, cfl_substeps
 from .result import HJResult
-from .rows import Rows, step_width
+from .rows import VECTOR_BITS, Rows, step_width
 from .sharding import Layout
 from .timefn import sample
 
@@ -216,7 +216,7 @@ def compiler_options(devices: Sequence) -> dict[str, int | str]:
     hoist: the solvers build every static operand before their loops. Same values.
     """
     if all(d.platform == "cpu" for d in devices):
-        return {"xla_cpu_prefer_vector_width": 512,
+        return {"xla_cpu_prefer_vector_width": VECTOR_BITS,
                 "xla_disable_hlo_passes": "while-loop-invariant-code-motion"}
     return {}
 

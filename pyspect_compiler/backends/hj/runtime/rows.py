@@ -56,7 +56,8 @@ import jax.numpy as jnp
 
 from .hamiltonian import Hamiltonian
 
-LANES = 16          # float32 lanes of the 512-bit vectors the compiler is asked for
+VECTOR_BITS = 512   # the vector width the compiler is asked for (context.compiler_options)
+LANES = VECTOR_BITS // 32  # float32 lanes of those vectors
 MOST_EXTRA = 6      # and at most a tenth of the row: more padding costs what it saves
 SHORT = 128         # rows at least this long vectorize well unpadded
 
